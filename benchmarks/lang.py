@@ -1,0 +1,177 @@
+"""Language benchmark: Script against equivalent hand-written Python.
+
+Run from the repository root:  python benchmarks/lang.py
+
+Prints, measured in this run, the time of each workload in Script (compiled,
+runaway guard on) and in hand-written Python, and their ratio:
+  * a numeric loop of 10^6 iterations (target <= 1.5x)
+  * recursive fib(25) (target <= 1.5x)
+  * 10,000 concurrent script instances for 100 cycles (target <= 2x)
+and the parse + compile time of a generated 10,000-line program (target < 1 s).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+from script_addon.runtime.interp import Runtime  # noqa: E402
+
+REPEAT = 5
+
+
+def best(fn, repeat=REPEAT):
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+# ---------------------------------------------------------------- workloads
+LOOP_S = """
+function loop(real n) real i, s; {
+    s = 0;
+    for (i = 0; i < n; i++) s = s + i * 0.5;
+    return s;
+}
+"""
+
+
+def loop_py(n):
+    s = 0.0
+    i = 0.0
+    while i < n:
+        s = s + i * 0.5
+        i += 1.0
+    return s
+
+
+FIB_S = """
+function fib(real n) {
+    if (n < 2) return n;
+    return fib(n - 1) + fib(n - 2);
+}
+"""
+
+
+def fib_py(n):
+    if n < 2.0:
+        return n
+    return fib_py(n - 1.0) + fib_py(n - 2.0)
+
+
+EVENTS_S = """
+real total;
+script worker(real k) real x; {
+    x = x + k * t;
+    total = total + 1;
+    if (t == 99) stop;
+}
+script boss() real i; {
+    on (t == 0) for (i = 0; i < 10000; i++) start worker(i);
+    if (t == 100) stop;
+}
+"""
+
+
+class Worker:
+    __slots__ = ("k", "x", "t", "dead")
+
+    def __init__(self, k):
+        self.k, self.x, self.t, self.dead = k, 0.0, 0.0, False
+
+    def step(self, g):
+        self.x = self.x + self.k * self.t
+        g["total"] = g["total"] + 1.0
+        if self.t == 99.0:
+            self.dead = True
+        self.t += 1.0
+
+
+def events_py():
+    g = {"total": 0.0}
+    workers = []
+    for t in range(101):
+        if t == 0:
+            workers = [Worker(float(i)) for i in range(10000)]
+        for w in workers:
+            if not w.dead:
+                w.step(g)
+        workers = [w for w in workers if not w.dead]
+    return g["total"]
+
+
+def generated_program(lines=10000):
+    out = ["real a, b, c; track px;"]
+    n = 1
+    fn = 0
+    while n < lines:
+        out.append(f"function f{fn}(real x, y; string s;) real u, v; {{")
+        out.append("    u = x * 2 + y / 3 - 1;")
+        out.append("    if (u > 10 && v <= 3) v = sin(u) ^ 2; else v = -u;")
+        out.append("    for (u = 0; u < 3; u++) { v += u; }")
+        out.append("    return v;")
+        out.append("}")
+        out.append(f"a = f{fn}(b, c, \"name\") + {fn};")
+        out.append("b = a * (c + 1) % 7;")
+        out.append("print(\"%g\\n\", a);")
+        n += 9
+        fn += 1
+    return "\n".join(out) + "\n"
+
+
+def main():
+    rt = Runtime(out=lambda s: None)
+    rt.run_source(LOOP_S + FIB_S, "bench.s")
+    loop_s = rt.G["f_loop"]
+    fib_s = rt.G["f_fib"]
+
+    def guarded(fn, *args):
+        return lambda: rt.call_guarded(fn, *args)
+
+    assert loop_s(10.0) == loop_py(10.0) and fib_s(15.0) == fib_py(15.0)
+    rows = []
+    t_s = best(guarded(loop_s, 1e6))
+    t_p = best(lambda: loop_py(1e6))
+    rows.append(("numeric loop 10^6", t_s, t_p, 1.5))
+    t_s = best(guarded(fib_s, 25.0))
+    t_p = best(lambda: fib_py(25.0))
+    rows.append(("recursive fib(25)", t_s, t_p, 1.5))
+
+    ev = Runtime(out=lambda s: None)
+    ev.run_source(EVENTS_S, "events.s")
+
+    def events_script():
+        ev.G["v_total"] = 0.0
+        ev.run_source("play boss();", "play.s")
+        assert ev.G["v_total"] == 1e6, ev.G["v_total"]
+
+    t_s = best(events_script, 3)
+    t_p = best(events_py, 3)
+    assert events_py() == 1e6
+    rows.append(("10,000 instances x 100 cycles", t_s, t_p, 2.0))
+
+    print(f"{'workload':34s} {'Script':>9s} {'Python':>9s} {'ratio':>7s} {'target':>7s}")
+    for name, ts, tp, target in rows:
+        ratio = ts / tp
+        flag = "ok" if ratio <= target else "OVER"
+        print(f"{name:34s} {ts * 1e3:8.1f}ms {tp * 1e3:8.1f}ms {ratio:6.2f}x {target:5.1f}x  {flag}")
+
+    src = generated_program()
+    nlines = src.count("\n")
+
+    def parse_compile():
+        Runtime(out=lambda s: None).compile(src, "gen.s")
+
+    t = best(parse_compile, 3)
+    flag = "ok" if t < 1.0 else "OVER"
+    print(f"parse + compile of {nlines} lines: {t * 1e3:.0f} ms (target < 1000 ms)  {flag}")
+
+
+if __name__ == "__main__":
+    main()

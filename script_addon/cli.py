@@ -1,0 +1,214 @@
+"""The terminal interpreter: ``script [options] [file ...]`` (Appendix B).
+
+Files are read and run in order in one session; no file, or ``-``, reads the
+program from standard input; on a terminal with no file it is an interactive
+prompt. Exit status: 0 success, 1 Script error, 2 usage error (SPEC §7).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+
+from .errors import ScriptError, UsageError
+
+USER_BUILTINS = "script_builtins.py"   # auto-loaded from SCRIPT_PATH folders (trusted)
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        raise UsageError(message)
+
+
+def build_parser():
+    p = _Parser(prog="script", description="Script animation language interpreter "
+                "(Velho, MIT 1985).", add_help=True)
+    p.add_argument("files", nargs="*", help="Script programs (.s) to run in order; "
+                   "'-' is standard input")
+    p.add_argument("--frames", metavar="N|A:B",
+                   help="bound every play to N cycles (with --render: frame range A:B)")
+    p.add_argument("--budget", type=float, metavar="SECONDS",
+                   help="time budget per top-level statement and per activation cycle "
+                        "(default 10; 0 disables the runaway guard)")
+    p.add_argument("--recursion", type=int, metavar="N",
+                   help="maximum depth of nested Script calls (default 2000)")
+    p.add_argument("--untrusted", action="store_true",
+                   help="sh() does nothing and Python built-ins are not loaded")
+    p.add_argument("--builtins", action="append", default=[], metavar="FILE.py",
+                   help="load extra built-ins from a Python module (trusted only)")
+    p.add_argument("--display", choices=["regis", "vs100", "none"],
+                   help="display device (default: $SCRIPT_DISPLAY or none)")
+    p.add_argument("--output", metavar="PATH",
+                   help="display output: a .rgs file for regis, a folder for vs100")
+    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                   help="value of an interface control (slider, button, menu, prompt)")
+    p.add_argument("--path", action="append", default=[], metavar="DIR",
+                   help="extra folder to search for data files")
+    p.add_argument("--render", metavar="DIR",
+                   help="run in Blender's bpy module and render the frames into DIR")
+    p.add_argument("--engine", metavar="ENGINE",
+                   help="render engine for --render (default BLENDER_WORKBENCH)")
+    p.add_argument("--blend", metavar="FILE.blend",
+                   help="with --render: also save the scene to this .blend file")
+    return p
+
+
+def parse_frames(text):
+    """``N`` -> (None, N); ``A:B`` -> (A, B)."""
+    if text is None:
+        return None, None
+    try:
+        if ":" in text:
+            a, b = text.split(":", 1)
+            a, b = int(a), int(b)
+            if b < a:
+                raise ValueError
+            return a, b
+        n = int(text)
+        if n < 0:
+            raise ValueError
+        return None, n
+    except ValueError:
+        raise UsageError(f"--frames takes N or A:B (whole numbers), not {text!r}") from None
+
+
+def parse_sets(items):
+    out = {}
+    for item in items:
+        if "=" not in item:
+            raise UsageError(f"--set takes NAME=VALUE, not {item!r}")
+        name, value = item.split("=", 1)
+        out[name.strip()] = value
+    return out
+
+
+def make_runtime(args, out=None, err=None, stdin=None):
+    from .runtime.interp import DEFAULT_BUDGET, DEFAULT_RECURSION, Runtime
+    first, frames = parse_frames(args.frames)
+    if first is not None and not args.render:
+        raise UsageError("--frames A:B needs --render; use --frames N in the terminal")
+    options = {
+        "frames": frames,
+        "display": args.display or os.environ.get("SCRIPT_DISPLAY") or "none",
+        "output": args.output,
+        "set": parse_sets(args.set),
+        "path": args.path,
+    }
+    rt = Runtime(out=out, err=err, stdin=stdin, options=options,
+                 trusted=not args.untrusted,
+                 budget=DEFAULT_BUDGET if args.budget is None else args.budget,
+                 recursion_limit=args.recursion or DEFAULT_RECURSION)
+    for d in os.environ.get("SCRIPT_PATH", "").split(os.pathsep):
+        if d and (Path(d) / USER_BUILTINS).is_file():
+            rt.load_builtins_file(Path(d) / USER_BUILTINS)
+    for f in args.builtins:
+        rt.load_builtins_file(f)
+    return rt
+
+
+def repl(rt, stdin, stdout, stderr):
+    """Interactive prompt: a statement at a time; errors do not end the session."""
+    from .lang.parser import Incomplete
+    try:
+        import readline  # noqa: F401  (line editing where available)
+    except ImportError:
+        pass
+    interactive = stdin.isatty()
+    stdout.write("Script interpreter. Ctrl-D to quit.\n")
+    buf, start_line, consumed = [], 0, 0
+    while True:
+        prompt = "script> " if not buf else "...> "
+        try:
+            if interactive and stdin is sys.stdin:
+                line = input(prompt)
+            else:
+                stdout.write(prompt)
+                stdout.flush()
+                line = stdin.readline()
+                if not line:
+                    raise EOFError
+                line = line.rstrip("\n")
+        except EOFError:
+            stdout.write("\n")
+            break
+        except KeyboardInterrupt:
+            stdout.write("\n")
+            buf = []
+            continue
+        if not buf:
+            start_line = consumed
+        buf.append(line)
+        consumed += 1
+        text = "\n".join(buf)
+        if not text.strip():
+            buf = []
+            continue
+        try:
+            rt.run_source(text, "<stdin>", line_offset=start_line)
+        except Incomplete:
+            continue
+        except ScriptError as e:
+            stderr.write(e.format() + "\n")
+        except KeyboardInterrupt:
+            stderr.write("interrupted\n")
+        buf = []
+        stdout.flush()
+    return 0
+
+
+def main(argv=None, stdin=None, stdout=None, stderr=None):
+    stdin = stdin or sys.stdin
+    stdout = stdout or sys.stdout
+    stderr = stderr or sys.stderr
+    try:
+        args = build_parser().parse_args(argv)
+        if args.render:
+            from .render import render_main
+            return render_main(args, stdout, stderr)
+        rt = make_runtime(args, out=stdout.write if stdout is not sys.stdout else None,
+                          err=stderr.write, stdin=stdin)
+    except UsageError as e:
+        stderr.write(f"script: usage error: {e}\n")
+        return 2
+    except ScriptError as e:
+        stderr.write(e.format() + "\n")
+        return 1
+    try:
+        files = args.files
+        if not files:
+            if stdin.isatty():
+                return repl(rt, stdin, stdout, stderr)
+            files = ["-"]
+        for f in files:
+            if f == "-":
+                rt.current_dir = os.getcwd()
+                rt.run_source(stdin.read(), "<stdin>")
+            else:
+                path = Path(f)
+                if not path.is_file():
+                    stderr.write(f"script: usage error: no such file: {f}\n")
+                    return 2
+                user = path.resolve().parent / USER_BUILTINS
+                if user.is_file() and rt.trusted:
+                    rt.load_builtins_file(user)
+                rt.run_file(path)
+        return 0
+    except ScriptError as e:
+        stdout.flush()
+        stderr.write(e.format() + "\n")
+        return 1
+    except KeyboardInterrupt:
+        stderr.write("script: interrupted\n")
+        return 1
+    finally:
+        try:
+            rt.close()
+        except ScriptError as e:
+            stderr.write(e.format() + "\n")
+        stdout.flush()
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

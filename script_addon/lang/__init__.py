@@ -1,0 +1,1 @@
+"""The Script language: grammar, parser and compiler to Python code objects."""

@@ -1,0 +1,61 @@
+"""Syntax tree of a Script program: small node classes with a source position.
+
+Every node carries ``line`` and ``col`` (1-based) of the token that best names
+it (the operator of a binary expression, the name of a call), so that compile
+and runtime errors point into the ``.s`` source.
+"""
+
+from __future__ import annotations
+
+
+class Node:
+    __slots__ = ("line", "col")
+    fields = ()
+
+    def __init__(self, line, col, *values):
+        self.line = line
+        self.col = col
+        for name, value in zip(self.fields, values):
+            setattr(self, name, value)
+
+    def __repr__(self):
+        inner = ", ".join(f"{f}={getattr(self, f)!r}" for f in self.fields)
+        return f"{type(self).__name__}({inner})"
+
+
+def _node(name, *fields):
+    return type(name, (Node,), {"__slots__": fields, "fields": fields})
+
+
+# expressions
+Num = _node("Num", "value")
+Str = _node("Str", "value")
+Var = _node("Var", "name")
+Call = _node("Call", "name", "args")
+BinOp = _node("BinOp", "op", "left", "right")
+UnOp = _node("UnOp", "op", "operand")
+Assign = _node("Assign", "name", "op", "value")        # op: "=", "+=", ...
+IncDec = _node("IncDec", "name", "op", "prefix")       # op: "++" / "--"
+
+# statements
+ExprStmt = _node("ExprStmt", "expr")
+Empty = _node("Empty")
+Block = _node("Block", "body")
+If = _node("If", "cond", "then", "orelse")
+For = _node("For", "init", "cond", "step", "body")
+While = _node("While", "cond", "body")
+Break = _node("Break")
+Continue = _node("Continue")
+Return = _node("Return", "value")
+Play = _node("Play", "name", "args", "name_col")
+Start = _node("Start", "target", "name", "args", "name_col")
+Stop = _node("Stop", "event")
+On = _node("On", "cond", "body")
+
+# declarations and definitions
+Declarator = _node("Declarator", "name", "init")
+Decl = _node("Decl", "type", "items")                  # items: [Declarator]
+Param = _node("Param", "type", "name")
+ProcDef = _node("ProcDef", "kind", "name", "params", "locals", "body")
+
+EXPRESSIONS = (Num, Str, Var, Call, BinOp, UnOp, Assign, IncDec)

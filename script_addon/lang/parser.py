@@ -1,0 +1,416 @@
+"""Parser: the LALR grammar in ``script.lark`` turned into :mod:`nodes`.
+
+The lark parser runs with an embedded transformer, so no intermediate parse
+tree is built. Syntax errors become :class:`ScriptSyntaxError` with the file,
+line and column; :class:`Incomplete` marks input that ends in the middle of a
+statement (the interactive interpreter then reads another line).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+
+from lark import Lark, Token, Transformer
+
+from ..errors import ScriptSyntaxError, line_of
+from . import nodes as N
+
+GRAMMAR_FILE = os.path.join(os.path.dirname(__file__), "script.lark")
+MAX_SOURCE = 4 * 1024 * 1024   # characters in one program unit
+_ESCAPES = {"n": "\n", "t": "\t", '"': '"', "\\": "\\", "r": "\r", "0": "\0",
+            "a": "\a", "b": "\b", "f": "\f", "v": "\v", "'": "'"}
+
+
+
+class Incomplete(ScriptSyntaxError):
+    """The input ended before the statement did."""
+
+
+class _Builder(Transformer):
+    """Turns grammar rules into nodes as the parser reduces them."""
+
+    def __init__(self, err):
+        super().__init__()
+        self._err = err
+
+    # -- helpers
+    @staticmethod
+    def _pos(x):
+        if isinstance(x, Token):
+            return x.line, x.column
+        return x.line, x.col
+
+    # -- program
+    def start(self, items):
+        return items
+
+    # -- declarations
+    def type(self, c):
+        return c[0]
+
+    def declarator(self, c):
+        name = c[0]
+        init = c[2] if len(c) > 2 else None
+        return N.Declarator(name.line, name.column, str(name), init)
+
+    def decl(self, c):
+        t = c[0]
+        return N.Decl(t.line, t.column, str(t), c[1:])
+
+    def param_group(self, c):
+        t = c[0]
+        return [N.Param(n.line, n.column, str(t), str(n)) for n in c[1:]]
+
+    def params(self, c):
+        return [p for group in c for p in group]
+
+    def _proc(self, kind, c):
+        name, params, *rest = c
+        body = rest[-1]
+        decls = rest[:-1]
+        return N.ProcDef(name.line, name.column, kind, str(name), params, decls, body)
+
+    def function_def(self, c):
+        return self._proc("function", c)
+
+    def script_def(self, c):
+        return self._proc("script", c)
+
+    # -- statements
+    def expr_stmt(self, c):
+        e = c[0]
+        return N.ExprStmt(e.line, e.col, e)
+
+    def empty_stmt(self, c):
+        return N.Empty(0, 0)
+
+    def block(self, c):
+        line, col = self._pos(c[0]) if c else (0, 0)
+        return N.Block(line, col, c)
+
+    def if_stmt(self, c):
+        return N.If(c[0].line, c[0].col, c[0], c[1], None)
+
+    def if_else_stmt(self, c):
+        return N.If(c[0].line, c[0].col, c[0], c[1], c[2])
+
+    def for_stmt(self, c):
+        kw = c[0]
+        return N.For(kw.line, kw.column, c[1], c[2], c[3], c[4])
+
+    def opt_expr(self, c):
+        return c[0] if c else None
+
+    def while_stmt(self, c):
+        return N.While(c[0].line, c[0].column, c[1], c[2])
+
+    def break_stmt(self, c):
+        return N.Break(c[0].line, c[0].column)
+
+    def continue_stmt(self, c):
+        return N.Continue(c[0].line, c[0].column)
+
+    def return_stmt(self, c):
+        return N.Return(c[0].line, c[0].column, c[1] if len(c) > 1 else None)
+
+    def play_stmt(self, c):
+        kw, name, args = c
+        return N.Play(kw.line, kw.column, str(name), args, name.column)
+
+    def start_stmt(self, c):
+        kw, name, args = c
+        return N.Start(kw.line, kw.column, None, str(name), args, name.column)
+
+    def start_assign_stmt(self, c):
+        target, _eq, kw, name, args = c
+        return N.Start(kw.line, kw.column, N.Var(target.line, target.column, str(target)),
+                       str(name), args, name.column)
+
+    def stop_stmt(self, c):
+        return N.Stop(c[0].line, c[0].column, c[1] if len(c) > 1 else None)
+
+    def on_stmt(self, c):
+        return N.On(c[0].line, c[0].column, c[1], c[2])
+
+    # -- expressions
+    def assign(self, c):
+        name, op, value = c
+        return N.Assign(op.line, op.column, str(name), str(op), value)
+
+    def binop(self, c):
+        left, op, right = c
+        return N.BinOp(op.line, op.column, str(op), left, right)
+
+    def unop(self, c):
+        op, operand = c
+        return N.UnOp(op.line, op.column, str(op), operand)
+
+    def preinc(self, c):
+        op, name = c
+        return N.IncDec(op.line, op.column, str(name), str(op), True)
+
+    def postinc(self, c):
+        name, op = c
+        return N.IncDec(op.line, op.column, str(name), str(op), False)
+
+    def number(self, c):
+        tok = c[0]
+        value = float(tok)
+        if math.isinf(value):
+            raise self._err("number out of range", tok.line, tok.column)
+        return N.Num(tok.line, tok.column, value)
+
+    def string(self, c):
+        tok = c[0]
+        return N.Str(tok.line, tok.column, self._unescape(tok))
+
+    def var(self, c):
+        tok = c[0]
+        return N.Var(tok.line, tok.column, str(tok))
+
+    def call(self, c):
+        name, args = c
+        return N.Call(name.line, name.column, str(name), args)
+
+    def args(self, c):
+        return list(c)
+
+    def _unescape(self, tok):
+        body = str(tok)[1:-1]
+        if "\\" not in body:
+            return body
+        out, i = [], 0
+        while i < len(body):
+            ch = body[i]
+            if ch == "\\":
+                nxt = body[i + 1]
+                if nxt not in _ESCAPES:
+                    raise self._err(f"unknown escape sequence '\\{nxt}' in string",
+                                    tok.line, tok.column + i + 1)
+                out.append(_ESCAPES[nxt])
+                i += 2
+            else:
+                out.append(ch)
+                i += 1
+        return "".join(out)
+
+
+_LARK = None
+_BUILDER = _Builder(None)
+
+
+def _lark():
+    global _LARK
+    if _LARK is None:
+        with open(GRAMMAR_FILE, encoding="utf-8") as f:
+            grammar = f.read()
+        _LARK = Lark(grammar, parser="lalr", lexer="basic", propagate_positions=False,
+                     maybe_placeholders=False, transformer=_BUILDER)
+    return _LARK
+
+
+class Tok:
+    """A token: lighter than lark's, with the attributes the builder reads."""
+
+    __slots__ = ("type", "value", "line", "column")
+
+    def __init__(self, type_, value, line, column):
+        self.type = type_
+        self.value = value
+        self.line = line
+        self.column = column
+
+    def __str__(self):
+        return self.value
+
+    def __float__(self):
+        return float(self.value)
+
+    def __repr__(self):
+        return f"Tok({self.type}, {self.value!r}, {self.line}:{self.column})"
+
+
+_OPERATORS = ["||", "&&", "==", "!=", ">=", "<=", "++", "--", "+=", "-=", "*=", "/=",
+              "%=", "^=", ">", "<", "+", "-", "*", "/", "%", "^", "!", "=", ",", ";",
+              "(", ")", "{", "}"]
+_TOKEN_RE = re.compile(r"""
+    (?P<ws>[ \t\f\r]+)
+  | (?P<nl>\n)
+  | (?P<comment>/\*)
+  | (?P<line_comment>//[^\n]*)
+  | (?P<NUMBER>(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+]?\d+)?)
+  | (?P<NAME>[A-Za-z_][A-Za-z0-9_]*)
+  | (?P<STRING>"(?:[^"\\\n]|\\.)*")
+  | (?P<op>""" + "|".join(re.escape(o) for o in _OPERATORS) + r""")
+""", re.VERBOSE)
+
+
+class _Tables:
+    """What the fast driver needs from lark: terminal names and the LALR table."""
+
+    def __init__(self, lk):
+        import re as _re
+        self.keywords, self.ops = {}, {}
+        for t in lk.terminals:
+            if t.pattern.type == "str":
+                if t.pattern.value[:1].isalpha():
+                    self.keywords[t.pattern.value] = t.name
+        for op in _OPERATORS:
+            for t in lk.terminals:
+                pat = t.pattern
+                if (pat.type == "str" and pat.value == op) or (
+                        pat.type == "re" and t.name not in ("WS",) and
+                        _re.fullmatch(pat.value, op)):
+                    self.ops[op] = t.name
+                    break
+        inner = lk.parser.parser.parser
+        table = inner.parse_table
+        rules = {}
+        for rule, cb in inner.callbacks.items():
+            rules[rule] = (len(rule.expansion), str(rule.origin.name), cb)
+        # plain-str keys and precomputed reductions: the driver's hot loop
+        # then does no lark object comparisons
+        self.states = {
+            state: {str(tok): (True, arg) if action is _SHIFT else (False, rules[arg])
+                    for tok, (action, arg) in actions.items()}
+            for state, actions in table.states.items()}
+        self.start = table.start_states["start"]
+        self.end = table.end_states["start"]
+        self.terminal_names = {t.name for t in lk.terminals}
+
+
+_TABLES = None
+
+
+def _tables():
+    global _TABLES
+    if _TABLES is None:
+        _TABLES = _Tables(_lark())
+    return _TABLES
+
+
+def _tokens(text, tables, err):
+    """Yield :class:`Tok` for ``text``; comments and blanks are skipped."""
+    keywords, ops = tables.keywords, tables.ops
+    match = _TOKEN_RE.match
+    pos, n, line, line_start = 0, len(text), 1, 0
+    while pos < n:
+        m = match(text, pos)
+        if m is None:
+            col = pos - line_start + 1
+            if text[pos] == '"':
+                raise err("unterminated string", line, col)
+            raise err(f"unexpected character {text[pos]!r}", line, col)
+        kind = m.lastgroup
+        end = m.end()
+        if kind == "ws" or kind == "line_comment":
+            pass
+        elif kind == "nl":
+            line += 1
+            line_start = end
+        elif kind == "comment":
+            close = text.find("*/", end)
+            if close < 0:
+                raise err("unterminated comment", line, pos - line_start + 1, Incomplete)
+            end = close + 2
+            nls = text.count("\n", pos, end)
+            if nls:
+                line += nls
+                line_start = text.rfind("\n", pos, end) + 1
+        else:
+            value = m.group()
+            if kind == "op":
+                ttype = ops[value]
+            elif kind == "NAME":
+                ttype = keywords.get(value, "NAME")
+            else:
+                ttype = kind
+            yield Tok(ttype, value, line, pos - line_start + 1)
+        pos = end
+    yield Tok("$END", "", line, pos - line_start + 1)
+
+
+def _drive(tokens, tables, err, lark_names):
+    """The LALR(1) loop over lark's parse table, calling the builder's callbacks."""
+    states = tables.states
+    state_stack = [tables.start]
+    value_stack = []
+    end_state = tables.end
+    push_state = state_stack.append
+    push_value = value_stack.append
+    for tok in tokens:
+        ttype = tok.type
+        while True:
+            try:
+                shift, arg = states[state_stack[-1]][ttype]
+            except KeyError:
+                _syntax_error(tok, states[state_stack[-1]], err, lark_names)
+            if shift:
+                push_state(arg)
+                push_value(tok)
+                break
+            size, origin, callback = arg
+            if size:
+                children = value_stack[-size:]
+                del state_stack[-size:]
+                del value_stack[-size:]
+            else:
+                children = []
+            new_state = states[state_stack[-1]][origin][1]
+            push_state(new_state)
+            push_value(callback(children))
+            if new_state == end_state and ttype == "$END":
+                return value_stack[-1]
+    raise err("unexpected end of input", 1, 1, Incomplete)
+
+
+def _syntax_error(tok, actions, err, lark_names):
+    if tok.type == "$END":
+        raise err("unexpected end of input", tok.line, tok.column, Incomplete)
+    expected = sorted(lark_names.get(t, t) for t in actions if t.isupper() or t == "$END")
+    hint = ""
+    if expected and len(expected) <= 4:
+        hint = "; expected " + " or ".join(expected)
+    what = tok.value if tok.type != "STRING" else "string"
+    raise err(f"syntax error: unexpected '{what}'{hint}", tok.line, tok.column)
+
+
+from lark.parsers.lalr_analysis import Shift as _SHIFT  # noqa: E402
+
+_NAMES = None
+
+
+def _names():
+    global _NAMES
+    if _NAMES is None:
+        _NAMES = {"NAME": "a name", "NUMBER": "a number", "STRING": "a string",
+                  "$END": "end of input"}
+        for t in _lark().terminals:
+            if t.pattern.type == "str":
+                _NAMES.setdefault(t.name, f"'{t.pattern.value}'")
+    return _NAMES
+
+
+def parse(text: str, filename: str = "<input>", line_offset: int = 0):
+    """Parse a program unit into a list of top-level nodes.
+
+    ``line_offset`` is added to every line number (the interactive interpreter
+    numbers lines across its whole session).
+    """
+    if len(text) > MAX_SOURCE:
+        raise ScriptSyntaxError(
+            f"program too large ({len(text)} characters; the limit is {MAX_SOURCE})",
+            filename, 1, 1, line_of(text, 1))
+    if line_offset:
+        text = "\n" * line_offset + text
+    lines = text.split("\n")
+
+    def err(msg, line, col, cls=ScriptSyntaxError):
+        src = lines[line - 1] if 0 < line <= len(lines) else None
+        return cls(msg, filename, line, col, src)
+
+    tables = _tables()
+    _BUILDER._err = err
+    return _drive(_tokens(text, tables, err), tables, err, _names())

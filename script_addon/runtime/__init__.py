@@ -1,0 +1,1 @@
+"""The Script runtime: interpreter session, event tree, runaway guard, printf."""

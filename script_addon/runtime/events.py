@@ -1,0 +1,141 @@
+"""The event tree: script instances and their activation cycles (SPEC §6).
+
+An :class:`Instance` is a running copy of a script with its private memory
+``m`` (parameters, locals, ``t`` and one flag per ``on`` statement, in the
+order of the script's :class:`~script_addon.lang.compiler.ScriptLayout`).
+One cycle of an instance runs its body, then activates its children in the
+order they were started, depth first. A stopped instance and all its
+descendants are marked dead and never run again.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+_serial = itertools.count(1)
+
+
+class ScriptDef:
+    """A compiled script: its activation function, constructor and memory layout."""
+
+    __slots__ = ("name", "act", "new", "layout")
+
+    def __init__(self, name, act, new, layout):
+        self.name = name
+        self.act = act
+        self.new = new
+        self.layout = layout
+
+    def __repr__(self):
+        return f"<script {self.name}>"
+
+
+class Instance:
+    """One event: an instance of a script in the event tree."""
+
+    __slots__ = ("script", "act", "m", "children", "parent", "dead", "serial")
+
+    def __init__(self, script, memory, parent=None):
+        self.script = script
+        self.act = script.act
+        self.m = memory
+        self.children = []
+        self.parent = parent
+        self.dead = False
+        self.serial = next(_serial)
+
+    @property
+    def t(self):
+        return self.m[self.script.layout.t_index]
+
+    def variables(self):
+        """Script-visible private variables as (name, value) pairs."""
+        return [(n, v) for n, v in zip(self.script.layout.names, self.m) if n is not None]
+
+    def kill(self):
+        """Stop this instance and all its descendants."""
+        stack = [self]
+        while stack:
+            inst = stack.pop()
+            if not inst.dead:
+                inst.dead = True
+                stack.extend(inst.children)
+
+    def is_within(self, other):
+        """True if this instance is ``other`` or one of its descendants."""
+        inst = self
+        while inst is not None:
+            if inst is other:
+                return True
+            inst = inst.parent
+        return False
+
+    def __repr__(self):
+        state = "stopped" if self.dead else f"t={self.t:g}"
+        return f"<event {self.script.name}#{self.serial} {state}>"
+
+    def __deepcopy__(self, memo):
+        new = Instance.__new__(Instance)
+        memo[id(self)] = new
+        import copy
+        new.script = self.script
+        new.act = self.act
+        new.m = copy.deepcopy(self.m, memo)
+        new.children = copy.deepcopy(self.children, memo)
+        new.parent = copy.deepcopy(self.parent, memo)
+        new.dead = self.dead
+        new.serial = self.serial
+        return new
+
+
+def activate(inst):
+    """One activation cycle of ``inst`` and, depth first, of its live children."""
+    inst.act(inst)
+    if inst.children and not inst.dead:
+        _children(inst)
+
+
+def _children(inst):
+    ch = inst.children
+    i = 0
+    dead = 0
+    while i < len(ch):          # children started in this cycle run in it too
+        c = ch[i]
+        if not c.dead:
+            c.act(c)
+            if c.children and not c.dead:
+                _children(c)
+        if c.dead:
+            dead += 1
+        if inst.dead:
+            return
+        i += 1
+    if dead:
+        inst.children = [c for c in ch if not c.dead]
+
+
+def start(parent, script, *args):
+    """``start script(args)`` executed by ``parent``: a new child instance."""
+    inst = Instance(script, script.new(*args), parent)
+    if parent is not None:
+        parent.children.append(inst)
+    return inst
+
+
+def stop(ev, running):
+    """``stop ev`` executed by ``running``; True if ``running``'s activation must end."""
+    if ev is None:
+        return False
+    ev.kill()
+    return running.is_within(ev)
+
+
+def walk(root):
+    """Live instances of the tree under ``root``, depth first, with their depth."""
+    stack = [(root, 0)]
+    while stack:
+        inst, depth = stack.pop()
+        if inst.dead:
+            continue
+        yield inst, depth
+        stack.extend((c, depth + 1) for c in reversed(inst.children))

@@ -1,0 +1,475 @@
+"""The Script interpreter session: compile, run, play, report errors.
+
+A :class:`Runtime` holds everything one session needs: the Python globals
+that compiled code runs in (``G``), the compile-time symbols, the built-in
+table bound to this session, the event trees being played, the object world,
+the viewing state and the display device. The terminal interpreter, the
+interactive prompt and the Blender bridge each drive one.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import os
+import signal
+import sys
+import types
+from pathlib import Path
+
+from .. import builtins as _builtins_pkg  # noqa: F401  (registers the built-ins)
+from ..builtins.registry import BUILTINS
+from ..errors import ScriptError, ScriptRuntimeError, ScriptTimeout, line_of
+from ..lang.compiler import Compiler
+from ..lang.parser import parse
+from ..lang.symbols import CONSTANTS, DEFAULTS, Symbols
+from . import events
+from .userlib import load_user_builtins
+from .watchdog import Watchdog
+
+DEFAULT_BUDGET = 10.0        # seconds per top-level statement or activation cycle
+DEFAULT_RECURSION = 2000     # nested Script calls
+
+
+def _num(x):
+    if x.__class__ is float:
+        return x
+    raise ScriptRuntimeError(f"expected a number, got {_describe(x)}")
+
+
+def _str(x):
+    if x.__class__ is str:
+        return x
+    raise ScriptRuntimeError(f"expected a string, got {_describe(x)}")
+
+
+def _event(x):
+    if x is None or x.__class__ is events.Instance:
+        return x
+    raise ScriptRuntimeError(f"expected an event, got {_describe(x)}")
+
+
+def _track(x):
+    if x is not None and not isinstance(x, (float, str, events.Instance)):
+        return x
+    raise ScriptRuntimeError(f"expected a track, got {_describe(x)}")
+
+
+def _describe(x):
+    if x is None:
+        return "an unset reference"
+    if isinstance(x, float):
+        return "a number"
+    if isinstance(x, str):
+        return "a string"
+    if isinstance(x, events.Instance):
+        return "an event"
+    return "a track"
+
+
+def _fmod(a, b):
+    if b == 0.0:
+        raise ScriptRuntimeError("division by zero in '%'")
+    return math.fmod(a, b)
+
+
+def _pow(a, b):
+    return math.pow(a, b)
+
+
+class _Play(Exception):
+    """Raised to unwind the top level when Blender binds a play (not an error)."""
+
+
+class Runtime:
+    """One Script session."""
+
+    def __init__(self, out=None, options=None, trusted=True, budget=DEFAULT_BUDGET,
+                 recursion_limit=DEFAULT_RECURSION, stdin=None, err=None):
+        self.options = dict(options or {})
+        self.trusted = trusted
+        self.budget = budget
+        self.recursion_limit = recursion_limit
+        self._out = out if out is not None else sys.stdout.write
+        self._err = err if err is not None else sys.stderr.write
+        self._stdin = stdin
+        self.capture_sh = out is not None
+        self.interrupted = False
+        self._interrupts = 0
+        self._warned = set()
+        self.symbols = Symbols()
+        self.builtins = BUILTINS.copy()
+        self.compiler = Compiler(self.symbols, self.builtins)
+        self.sources = {}            # filename -> source text (for carets)
+        self.descriptions = {}       # (filename, line, col) -> "sqrt()"
+        self.watchdog = Watchdog()
+        self.roots = []              # root instances of plays (Blender keeps them)
+        self.play_hook = None        # Blender: bind instead of running cycles
+        self.frames_played = 0
+        self.current_dir = None
+        self._world = None
+        self.view = None
+        self.display = None
+        self.track_factory = None
+        self._pending_input = []
+        self.G = {"__builtins__": {}}
+        self._bind_helpers()
+        for b in self.builtins:
+            self._bind(b)
+
+    # ------------------------------------------------------------- binding
+    def _bind_helpers(self):
+        G = self.G
+        G.update(_S_num=_num, _S_str=_str, _S_event=_event, _S_track=_track,
+                 _S_fmod=_fmod, _S_pow=_pow, _S_arm=self._arm,
+                 _S_start=events.start, _S_stop=events.stop, _S_play=self._play,
+                 _S_kill=events.Instance.kill)
+
+    def _bind(self, b):
+        self.G["b_" + b.name] = types.MethodType(b.fn, self) if b.rt else b.fn
+
+    def add_builtin(self, b):
+        """Add a session-only built-in (user Python built-ins, the UI layer)."""
+        if b.name in self.builtins:
+            raise ScriptRuntimeError(f"built-in '{b.name}' is already defined")
+        self.builtins.add(b)
+        self._bind(b)
+
+    def load_builtins_file(self, path):
+        """Load a user Python module of extra built-ins (trusted sessions only)."""
+        if not self.trusted:
+            self.warn_once(("builtins", str(path)),
+                           f"not loading Python built-ins from {path}: program is untrusted")
+            return []
+        added = load_user_builtins(path)
+        for b in added:
+            self.add_builtin(b)
+        return [b.name for b in added]
+
+    # ------------------------------------------------------------ services
+    def write(self, text):
+        self._out(text)
+
+    def flush(self):
+        f = getattr(sys.stdout, "flush", None)
+        if self._out == sys.stdout.write and f:
+            f()
+
+    def warn(self, text):
+        self._err(f"script: warning: {text}\n")
+
+    def warn_once(self, key, text):
+        if key not in self._warned:
+            self._warned.add(key)
+            self.warn(text)
+
+    def read_number(self):
+        """Next number from standard input, scanf style; 0 at end of input."""
+        stream = self._stdin if self._stdin is not None else sys.stdin
+        while True:
+            while self._pending_input:
+                word = self._pending_input.pop(0)
+                try:
+                    return float(word)
+                except ValueError:
+                    continue  # scanf skips what is not a number here
+            line = stream.readline() if stream is not None else ""
+            if not line:
+                return 0.0
+            self._pending_input = line.split()
+
+    @property
+    def world(self):
+        if self._world is None:
+            from ..scene.model import World
+            self._world = World()
+        return self._world
+
+    @world.setter
+    def world(self, value):
+        self._world = value
+
+    def new_track(self, name):
+        if self.track_factory is not None:
+            return self.track_factory(name)
+        from ..tracks import Track
+        return Track(name)
+
+    def search_dirs(self):
+        dirs = []
+        if self.current_dir:
+            dirs.append(Path(self.current_dir))
+        for p in self.options.get("path", []) or []:
+            dirs.append(Path(p))
+        for p in os.environ.get("SCRIPT_PATH", "").split(os.pathsep):
+            if p:
+                dirs.append(Path(p))
+        return dirs
+
+    def find_data(self, name, ext=""):
+        """Path of data file ``name`` (``ext`` added when it has no suffix)."""
+        candidates = [name]
+        if ext and not Path(name).suffix:
+            candidates = [name + ext, name]
+        for cand in candidates:
+            p = Path(cand)
+            if p.is_absolute():
+                if p.is_file():
+                    return p
+                continue
+            for d in self.search_dirs() + [Path.cwd()]:
+                q = d / p
+                if q.is_file():
+                    return q
+        where = ", ".join(str(d) for d in self.search_dirs()) or str(Path.cwd())
+        raise ScriptRuntimeError(f"data file '{candidates[0]}' not found (searched {where})")
+
+    @property
+    def globals(self):
+        """Script globals by Script name."""
+        G = self.G
+        return {n: G.get("v_" + n) for n in self.symbols.globals}
+
+    # ------------------------------------------------------------- running
+    def compile(self, text, filename="<input>", line_offset=0):
+        self.sources[filename] = ("\n" * line_offset + text) if line_offset else text
+        items = parse(text, filename, line_offset)
+        lines = self.sources[filename].split("\n")
+        return self.compiler.compile_unit(items, filename, lines)
+
+    def run_source(self, text, filename="<input>", line_offset=0):
+        """Compile and run one program unit; raises :class:`ScriptError`."""
+        unit = self.compile(text, filename, line_offset)
+        self._install(unit)
+        self._exec_unit()
+
+    def run_file(self, path):
+        path = Path(path)
+        try:
+            text = path.read_text(encoding="utf-8")
+        except OSError as e:
+            raise ScriptError(f"cannot read {path}: {e.strerror}", str(path)) from None
+        except UnicodeDecodeError:
+            raise ScriptError(f"{path} is not a UTF-8 text file", str(path)) from None
+        saved = self.current_dir
+        self.current_dir = str(path.resolve().parent)
+        try:
+            self.run_source(text, str(path))
+        finally:
+            self.current_dir = saved
+
+    def _install(self, unit):
+        G = self.G
+        for name, t in unit.new_globals.items():
+            key = "v_" + name
+            if key not in G:
+                G[key] = self.new_track(name) if t == "track" else DEFAULTS[t]
+        for (line, col), desc in unit.descriptions.items():
+            self.descriptions[(unit.filename, line, col)] = desc
+        exec(unit.code, G)               # defines f_*, _S_act_*, _S_new_*, _S_unit
+        for layout in unit.scripts:
+            G["s_" + layout.name] = events.ScriptDef(
+                layout.name, G.pop("_S_act_" + layout.name), G.pop("_S_new_" + layout.name),
+                layout)
+        self._unit = G.pop("_S_unit")
+
+    def _exec_unit(self):
+        fn, self._unit = self._unit, None
+        self.call_guarded(fn)
+
+    def call_guarded(self, fn, *args):
+        """Run compiled code under the runaway guard; errors become ScriptErrors."""
+        old_limit = sys.getrecursionlimit()
+        depth = _depth()
+        sys.setrecursionlimit(max(old_limit, depth + self.recursion_limit + 200))
+        self._rec_base = depth
+        try:
+            return fn(*args)
+        except _Play:
+            return None
+        except ScriptTimeout as e:
+            raise self._translate(e) from None
+        except ScriptError as e:
+            raise self._locate(e, e) from None
+        except BaseException as e:  # noqa: BLE001 - every failure becomes a Script error
+            if isinstance(e, (KeyboardInterrupt, SystemExit)) and not isinstance(e, ScriptTimeout):
+                raise
+            raise self._translate(e) from None
+        finally:
+            self.watchdog.disarm()
+            sys.setrecursionlimit(old_limit)
+
+    def _arm(self):
+        self.watchdog.arm(self.budget)
+
+    # --------------------------------------------------------------- play
+    def _play(self, script, *args):
+        root = events.start(None, script, *args)
+        if self.play_hook is not None:
+            self.play_hook(root)
+            return 0.0
+        self.run_play(root)
+        return 0.0
+
+    def run_play(self, root, frames=None):
+        """Run cycles of ``root`` until it stops, is interrupted or hits the limit."""
+        limit = frames if frames is not None else self.options.get("frames")
+        self.interrupted = False
+        self._interrupts = 0
+        restore = self._install_signals()
+        count = 0
+        try:
+            while not root.dead:
+                if limit is not None and count >= limit:
+                    break
+                if self._interrupts >= 2:
+                    break
+                self.watchdog.arm(self.budget)
+                events.activate(root)
+                count += 1
+                self.frames_played += 1
+                hook = self.options.get("after_cycle")
+                if hook:
+                    hook(self, root, count)
+        finally:
+            restore()
+        return count
+
+    def cycle(self, root):
+        """One guarded activation cycle of ``root`` (Blender's frame handler)."""
+        def one():
+            self.watchdog.arm(self.budget)
+            events.activate(root)
+        self.call_guarded(one)
+
+    def _install_signals(self):
+        import threading
+        if threading.current_thread() is not threading.main_thread() or \
+                self.options.get("no_signals"):
+            return lambda: None
+
+        def handler(signum, frame):
+            self._interrupts += 1
+            self.interrupted = True
+            if self._interrupts >= 2 and signum == signal.SIGINT:
+                raise KeyboardInterrupt
+
+        old = {}
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            try:
+                old[sig] = signal.signal(sig, handler)
+            except (ValueError, OSError):
+                pass
+
+        def restore():
+            for sig, h in old.items():
+                signal.signal(sig, h)
+        return restore
+
+    def interrupt(self):
+        """Blender's Stop button / an external request: intr() becomes true."""
+        self._interrupts += 1
+        self.interrupted = True
+
+    # ------------------------------------------------------------ errors
+    def _script_frames(self, tb):
+        frames = []
+        while tb is not None:
+            code = tb.tb_frame.f_code
+            if code.co_filename in self.sources:
+                frames.append((tb.tb_frame, code, tb.tb_lasti))
+            tb = tb.tb_next
+        return frames
+
+    def _position(self, code, lasti):
+        try:
+            pos = list(code.co_positions())[lasti // 2]
+            return pos[0], (pos[2] or 0) + 1
+        except (IndexError, TypeError):
+            return code.co_firstlineno, 1
+
+    def _context(self, frames):
+        for frame, code, _ in reversed(frames):
+            if code.co_name.startswith("_S_act_"):
+                t = frame.f_locals.get("v_t")
+                tt = f", t={t:g}" if isinstance(t, float) else ""
+                return f"in script {code.co_name[7:]}{tt}"
+        return None
+
+    def _locate(self, err, exc):
+        frames = self._script_frames(exc.__traceback__)
+        if frames and err.line is None:
+            frame, code, lasti = frames[-1]
+            line, col = self._position(code, lasti)
+            src = line_of(self.sources.get(code.co_filename, ""), line)
+            err.located(code.co_filename, line, col, src)
+        if frames and err.context is None:
+            err.context = self._context(frames)
+        return err
+
+    def _translate(self, e):
+        frames = self._script_frames(e.__traceback__)
+        desc = ""
+        if frames:
+            _, code, lasti = frames[-1]
+            line, col = self._position(code, lasti)
+            desc = self.descriptions.get((code.co_filename, line, col), "")
+        where = f" in {desc}" if desc else ""
+        if isinstance(e, ScriptTimeout):
+            self.watchdog.consume()
+            msg = (f"time budget of {self.budget:g} s exceeded: endless loop? "
+                   "(raise it with --budget)")
+        elif isinstance(e, ZeroDivisionError):
+            msg = "division by zero"
+        elif isinstance(e, ValueError):
+            msg = f"math domain error{where}"
+        elif isinstance(e, OverflowError):
+            msg = f"number too large{where}"
+        elif isinstance(e, RecursionError):
+            msg = f"recursion too deep (more than {self.recursion_limit} nested calls)"
+        elif isinstance(e, TypeError):
+            msg = f"wrong type of argument{where}"
+        elif isinstance(e, MemoryError):
+            msg = "out of memory"
+        else:
+            msg = f"internal error{where}: {type(e).__name__}: {e}"
+        err = ScriptRuntimeError(msg)
+        err.__cause__ = e
+        return self._locate(err, e)
+
+    # ------------------------------------------------------------ state
+    def snapshot(self):
+        """A deep copy of the program state: globals, event trees, world."""
+        user = {k: v for k, v in self.G.items() if k.startswith("v_")}
+        state = copy.deepcopy((user, self.roots, self.view))
+        world = self._world.snapshot() if self._world is not None and \
+            hasattr(self._world, "snapshot") else None
+        return state, world
+
+    def restore(self, snap):
+        (user, roots, view), world = snap
+        user, roots, view = copy.deepcopy((user, roots, view))
+        self.G.update(user)
+        self.roots = roots
+        self.view = view
+        if world is not None:
+            self._world.restore(world)
+
+    def close(self):
+        """End of session: close the display device."""
+        d = self.display
+        if d is not None and hasattr(d, "close"):
+            d.close()
+        self.display = None
+
+
+def _depth():
+    f = sys._getframe(1)
+    n = 0
+    while f is not None:
+        n += 1
+        f = f.f_back
+    return n
+
+
+__all__ = ["Runtime", "CONSTANTS"]
