@@ -1,0 +1,110 @@
+"""The one compatibility layer for Blender's Action API.
+
+Blender 4.2 LTS keeps F-curves in ``action.fcurves``. Blender 4.4 added
+slotted actions (an action has slots; an ID animates through one slot; its
+F-curves live in a channelbag of a keyframe strip) and 5.0 removed
+``action.fcurves``. Everything in the bridge that reads or writes F-curves goes
+through these few functions, so the rest works on either API.
+"""
+
+from __future__ import annotations
+
+import bpy
+
+SLOTTED = "slots" in bpy.types.Action.bl_rna.properties
+
+
+def _channelbag(action, slot, create):
+    if not action.layers:
+        if not create:
+            return None
+        action.layers.new("Layer")
+    layer = action.layers[0]
+    if not layer.strips:
+        if not create:
+            return None
+        layer.strips.new(type="KEYFRAME")
+    strip = layer.strips[0]
+    bag = strip.channelbag(slot, ensure=create)
+    return bag
+
+
+def ensure_action(id_data, name):
+    """The action animating ``id_data``, created (and assigned) if needed."""
+    ad = id_data.animation_data or id_data.animation_data_create()
+    action = ad.action
+    if action is None:
+        action = bpy.data.actions.new(name)
+        ad.action = action
+    if SLOTTED and ad.action_slot is None:
+        slot = None
+        for s in action.slots:
+            if s.target_id_type == id_data.id_type:
+                slot = s
+                break
+        if slot is None:
+            slot = action.slots.new(id_type=id_data.id_type, name=id_data.name)
+        ad.action_slot = slot
+    return action
+
+
+def fcurves(id_data, create=False):
+    """The F-curve collection animating ``id_data`` (None if it has none)."""
+    ad = id_data.animation_data
+    if ad is None or ad.action is None:
+        if not create:
+            return None
+        ensure_action(id_data, id_data.name)
+        ad = id_data.animation_data
+    action = ad.action
+    if not SLOTTED:
+        return action.fcurves
+    if ad.action_slot is None:
+        if not create:
+            return None
+        ensure_action(id_data, action.name)
+    bag = _channelbag(action, ad.action_slot, create)
+    return None if bag is None else bag.fcurves
+
+
+def find_fcurve(id_data, data_path, index=0):
+    curves = fcurves(id_data)
+    if curves is None:
+        return None
+    return curves.find(data_path, index=index)
+
+
+def new_fcurve(id_data, data_path, index=0, group=""):
+    """A new (or the existing) F-curve of ``id_data`` for ``data_path[index]``."""
+    curves = fcurves(id_data, create=True)
+    fc = curves.find(data_path, index=index)
+    if fc is None:
+        if SLOTTED:
+            fc = curves.new(data_path, index=index)
+            if group:
+                grp = curves.groups.get(group) if hasattr(curves, "groups") else None
+                if grp is None and hasattr(curves, "groups"):
+                    grp = curves.groups.new(group)
+                if grp is not None:
+                    fc.group = grp
+        else:
+            fc = curves.new(data_path, index=index, action_group=group)
+    return fc
+
+
+def remove_fcurve(id_data, fc):
+    curves = fcurves(id_data)
+    if curves is not None:
+        curves.remove(fc)
+
+
+def all_fcurves(action):
+    """Every F-curve of an action, on either API."""
+    if not SLOTTED:
+        return list(action.fcurves)
+    out = []
+    for layer in action.layers:
+        for strip in layer.strips:
+            for bag in strip.channelbags:
+                out.extend(bag.fcurves)
+    return out

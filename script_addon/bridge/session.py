@@ -1,0 +1,292 @@
+"""A Script program running inside Blender, bound to a scene's timeline.
+
+A :class:`Session` owns one interpreter :class:`Runtime` whose object world is
+mirrored into Blender. Running the program executes its top level; each
+``play`` binds a root event to the timeline (cycle 0 at the scene's
+``frame_start`` at bind time). The frame then decides the state:
+:meth:`Session.seek` runs cycles forward from the current state, or restores
+the nearest earlier checkpoint and runs forward from there, so any frame,
+reached in any order, shows exactly the state that playing from the start
+gives. Output of cycles that already ran once is not printed again.
+
+A Script error while seeking is logged once and pauses the session; nothing
+is raised into Blender.
+"""
+
+from __future__ import annotations
+
+import bisect
+import collections
+
+import bpy
+
+from ..errors import ScriptError
+from ..runtime.interp import Runtime
+from .mirror import BlenderWorld, Mirror
+
+CHECKPOINT_EVERY = 20          # cycles between checkpoints
+LOG_LINES = 2000
+PROP_SESSIONS = "script_sessions"
+
+SESSIONS: dict = {}            # program key -> Session
+
+
+class Session:
+    """One program bound to one scene."""
+
+    def __init__(self, key, scene, source="", filename=None, text_name="", path="",
+                 trusted=True, options=None, budget=None):
+        self.key = key
+        self.scene_name = scene.name
+        self.source = source
+        self.filename = filename or key
+        self.text_name = text_name
+        self.path = path
+        self.trusted = trusted
+        self.options = dict(options or {})
+        self.options.setdefault("display", "none")
+        self.options["no_signals"] = True
+        self.budget = budget
+        self.log = collections.deque(maxlen=LOG_LINES)
+        self._partial = ""
+        self.error = None
+        self.error_reported = False
+        self.paused = False
+        self.frame0 = scene.frame_start
+        self.done = 0                 # cycles run in the current state
+        self.high = 0                 # most cycles ever run (output beyond it is new)
+        self.checkpoints = {}         # cycles done -> Runtime snapshot
+        self._keys = []               # sorted checkpoint keys
+        self.rt = None
+        self.mirror = None
+        self.world = None
+        self._muted = False
+
+    # -------------------------------------------------------------- setup
+    @property
+    def scene(self):
+        return bpy.data.scenes.get(self.scene_name)
+
+    @property
+    def roots(self):
+        return self.rt.roots if self.rt is not None else []
+
+    @property
+    def bound(self):
+        return bool(self.roots)
+
+    def _make_runtime(self):
+        kw = {} if self.budget is None else {"budget": self.budget}
+        rt = Runtime(out=self._write, err=self._write_err, options=self.options,
+                     trusted=self.trusted, **kw)
+        self.world = BlenderWorld(find_data=rt.find_data, scene=self.scene)
+        rt.world = self.world
+        rt.play_hook = self._bind
+        if self.path:
+            import os
+            rt.current_dir = os.path.dirname(os.path.abspath(self.path))
+        return rt
+
+    def _write(self, text):
+        if self._muted:
+            return
+        text = self._partial + text
+        lines = text.split("\n")
+        self._partial = lines.pop()
+        self.log.extend(lines)
+
+    def _write_err(self, text):
+        for line in text.rstrip("\n").split("\n"):
+            self.log.append(line)
+
+    def _bind(self, root):
+        self.rt.roots.append(root)
+
+    def run(self):
+        """Compile and run the program's top level; bind its plays. True if OK."""
+        scene = self.scene
+        if self.mirror is None:
+            self.mirror = Mirror(self.key, scene)
+        self.rt = self._make_runtime()
+        self.error = None
+        self.error_reported = False
+        self.paused = False
+        self.frame0 = scene.frame_start
+        self.done = self.high = 0
+        self.checkpoints.clear()
+        self._keys = []
+        try:
+            self._load_user_builtins()
+            self.rt.run_source(self.source, self.filename)
+        except ScriptError as e:
+            self._fail(e)
+            self.mirror.sync(self.world, full=True)
+            return False
+        self._checkpoint()
+        self.mirror.sync(self.world, full=True)
+        self._save_binding()
+        return True
+
+    def _load_user_builtins(self):
+        import os
+        from ..cli import USER_BUILTINS
+        dirs = [self.rt.current_dir] if self.rt.current_dir else []
+        dirs += [d for d in os.environ.get("SCRIPT_PATH", "").split(os.pathsep) if d]
+        dirs += list(self.options.get("path") or [])
+        for d in dirs:
+            p = os.path.join(d, USER_BUILTINS)
+            if os.path.isfile(p):
+                self.rt.load_builtins_file(p)
+
+    def _fail(self, e):
+        self.error = e
+        self.paused = True
+        if not self.error_reported:
+            self.error_reported = True
+            self._write_err(e.format())
+            print(e.format())
+
+    # ------------------------------------------------------------- seeking
+    def _checkpoint(self):
+        if self.done not in self.checkpoints:
+            self.checkpoints[self.done] = self.rt.snapshot()
+            bisect.insort(self._keys, self.done)
+
+    def cycles_for(self, frame):
+        return max(0, int(frame) - self.frame0 + 1)
+
+    def seek(self, frame, sync=True):
+        """Make the state that of ``frame``; returns False on a Script error."""
+        if self.rt is None or self.paused:
+            return False
+        target = self.cycles_for(frame)
+        restored = False
+        if target < self.done:
+            i = bisect.bisect_right(self._keys, target) - 1
+            k = self._keys[max(i, 0)]
+            self.rt.restore(self.checkpoints[k])
+            self.done = k
+            restored = True
+        try:
+            while self.done < target:
+                self._muted = self.done < self.high
+                for root in list(self.rt.roots):
+                    if not root.dead:
+                        self.rt.cycle(root)
+                self.done += 1
+                if self.done > self.high:
+                    self.high = self.done
+                if self.done % CHECKPOINT_EVERY == 0:
+                    self._checkpoint()
+        except ScriptError as e:
+            self._fail(e)
+            return False
+        finally:
+            self._muted = False
+            if sync:
+                self.mirror.sync(self.world, full=restored)
+        return True
+
+    def invalidate(self, after=0):
+        """Forget checkpoints past ``after`` cycles (tracks or program edited)."""
+        for k in [k for k in self._keys if k > after]:
+            del self.checkpoints[k]
+        self._keys = [k for k in self._keys if k <= after]
+
+    # ------------------------------------------------------------- control
+    def stop(self):
+        """The Stop button: interrupt() becomes true for the running plays."""
+        if self.rt is not None:
+            self.rt.interrupt()
+
+    def detach(self):
+        """Unbind from the timeline, keep the objects as they are."""
+        if self.rt is not None:
+            self.rt.roots.clear()
+        self._forget_binding()
+        SESSIONS.pop(self.key, None)
+
+    def reset(self):
+        """Remove what the program created and give back the user's objects."""
+        if self.mirror is not None:
+            self.mirror.release(self.world, remove=True)
+        self.detach()
+        self.rt = None
+
+    def event_rows(self):
+        """(depth, script name, t, stopped) of every instance, for the panel."""
+        from ..runtime.events import walk
+        rows = []
+        for root in self.roots:
+            for inst, depth in walk(root):
+                rows.append((depth, inst.script.name, inst.t, inst.dead))
+            if root.dead:
+                rows.append((0, root.script.name, root.t, True))
+        return rows
+
+    # --------------------------------------------------------- persistence
+    def _save_binding(self):
+        scene = self.scene
+        if scene is None:
+            return
+        data = dict(scene.get(PROP_SESSIONS, {}))
+        data[self.key] = {"text": self.text_name, "path": self.path,
+                          "frame0": self.frame0, "bound": int(self.bound)}
+        scene[PROP_SESSIONS] = data
+
+    def _forget_binding(self):
+        scene = self.scene
+        if scene is None or PROP_SESSIONS not in scene:
+            return
+        data = dict(scene[PROP_SESSIONS])
+        data.pop(self.key, None)
+        scene[PROP_SESSIONS] = data
+
+
+# ----------------------------------------------------------------- helpers
+def run_text(text, scene=None, trusted=True, options=None, budget=None):
+    """Run a Blender Text data-block as a program; replaces its previous run."""
+    scene = scene or bpy.context.scene
+    key = text.name
+    old = SESSIONS.get(key)
+    source = text.as_string()
+    path = bpy.path.abspath(text.filepath) if text.filepath else ""
+    session = Session(key, scene, source, filename=text.name, text_name=text.name,
+                      path=path, trusted=trusted, options=options, budget=budget)
+    if old is not None:
+        session.mirror = old.mirror
+        old.detach()
+    SESSIONS[key] = session
+    session.run()
+    session.seek(scene.frame_current)
+    return session
+
+
+def run_file(path, scene=None, trusted=True, options=None, budget=None):
+    """Run a ``.s`` file as a program bound to ``scene``."""
+    import os
+    scene = scene or bpy.context.scene
+    path = os.path.abspath(path)
+    with open(path, encoding="utf-8") as f:
+        source = f.read()
+    key = os.path.basename(path)
+    old = SESSIONS.get(key)
+    session = Session(key, scene, source, filename=path, path=path, trusted=trusted,
+                      options=options, budget=budget)
+    if old is not None:
+        session.mirror = old.mirror
+        old.detach()
+    SESSIONS[key] = session
+    session.run()
+    session.seek(scene.frame_current)
+    return session
+
+
+def sessions_of(scene):
+    name = scene.name
+    return [s for s in SESSIONS.values() if s.scene_name == name]
+
+
+def clear():
+    """Forget every session (on file load and unregister); objects stay."""
+    SESSIONS.clear()
