@@ -1,0 +1,81 @@
+"""Display built-ins (group "display"): open, clear, flush and close the display
+device, draw lines and object wireframes.
+
+The device (regis, vs100 or none) is chosen when ``initdisplay()`` opens it and
+held as ``rt.display``. Drawing, clearing or flushing with no display open is an
+error that says to call ``initdisplay()``; ``closedisplay()`` with none open does
+nothing. See docs/display.md.
+"""
+
+from __future__ import annotations
+
+import math
+
+from ..devices import close_display, open_display
+from ..errors import ScriptRuntimeError
+from ..view.pipeline import view_of
+from ..view.wireframe import wireframe_segments
+from .registry import builtin
+
+G = "display"
+
+
+def _device(rt, name):
+    dev = getattr(rt, "display", None)
+    if dev is None or dev.closed:
+        raise ScriptRuntimeError(
+            f"{name}: no display is open; call initdisplay() first")
+    return dev
+
+
+@builtin("initdisplay", "", "Open the display chosen by --display or "
+         "SCRIPT_DISPLAY (regis, vs100, none; default none); if one is open, "
+         "clear it.", G)
+def initdisplay(rt):
+    dev = getattr(rt, "display", None)
+    if dev is not None and not dev.closed:
+        dev.clear()
+    else:
+        open_display(rt)
+    return 0.0
+
+
+@builtin("cleardisplay", "", "Erase the screen.", G)
+def cleardisplay(rt):
+    _device(rt, "cleardisplay").clear()
+    return 0.0
+
+
+@builtin("flushdisplay", "", "Send out the screen as one frame.", G)
+def flushdisplay(rt):
+    _device(rt, "flushdisplay").flush()
+    return 0.0
+
+
+@builtin("closedisplay", "", "Write any frame not yet flushed and close the "
+         "display.", G)
+def closedisplay(rt):
+    close_display(rt)
+    return 0.0
+
+
+@builtin("displayline", "r r r r", "Draw a line from (x0,y0) to (x1,y1) in display "
+         "coordinates (0..640 x 0..480, origin bottom left).", G)
+def displayline(rt, x0, y0, x1, y1):
+    dev = _device(rt, "displayline")
+    if not all(math.isfinite(v) for v in (x0, y0, x1, y1)):
+        raise ScriptRuntimeError("displayline: coordinates must be finite numbers")
+    dev.line(x0, y0, x1, y1)
+    return 0.0
+
+
+@builtin("displayobj", "s", "Draw the wireframe of an object and everything under "
+         "it through the current view (backface culled if setbackface is on).", G)
+def displayobj(rt, name):
+    dev = _device(rt, "displayobj")
+    world = getattr(rt, "world", None)
+    if world is None:
+        raise ScriptRuntimeError(f"displayobj: no object named {name!r}")
+    segs = wireframe_segments(view_of(rt), world.geometry(name))
+    dev.lines(segs)
+    return 0.0

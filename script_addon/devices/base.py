@@ -1,0 +1,101 @@
+"""The display device protocol shared by regis, vs100 and none.
+
+A device holds a *screen*: every line drawn since the last ``clear``. Lines
+arrive in display coordinates (0..640 x 0..480, origin bottom left, floats) and
+are clipped to the display rectangle on arrival. ``flush`` emits one frame that
+shows the whole screen (a ReGIS frame starts with an erase, an XBM file is a
+whole picture), so frames are self-contained whatever the program does between
+them. ``close`` emits a last frame if something was drawn or erased since the
+last flush, then releases the output.
+
+Subclasses implement ``_erase()``, ``_draw(segs)`` (the segments added since the
+last flush, an (m, 4) float array, already clipped), ``_emit()`` and ``_finish()``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import ScriptRuntimeError
+from ..view.clip import clip_box
+
+DISPLAY_WIDTH = 640.0
+DISPLAY_HEIGHT = 480.0
+_LO = (0.0, 0.0)
+_HI = (DISPLAY_WIDTH, DISPLAY_HEIGHT)
+
+
+class Device:
+    """Base class; see the module docstring."""
+
+    kind = "none"
+
+    def __init__(self):
+        self.frames = 0          # frames emitted so far
+        self.closed = False
+        self._pending = []       # clipped (m, 4) arrays not yet drawn
+        self._dirty = False      # drawn or erased since the last flush
+
+    def _check(self):
+        if self.closed:
+            raise ScriptRuntimeError("the display is closed; call initdisplay() first")
+
+    def clear(self):
+        """Erase the screen."""
+        self._check()
+        self._pending = []
+        self._erase()
+        self._dirty = True
+
+    def line(self, x0, y0, x1, y1):
+        """Draw one line in display coordinates."""
+        self.lines(np.array([[x0, y0, x1, y1]], dtype=float))
+
+    def lines(self, segs):
+        """Draw (m, 4) display segments ``x0 y0 x1 y1``; parts off the display are cut."""
+        self._check()
+        segs = np.asarray(segs, dtype=float).reshape(-1, 4)
+        if len(segs) == 0:
+            return
+        finite = np.all(np.isfinite(segs), axis=1)
+        segs = segs[finite]
+        _, a, b = clip_box(segs[:, :2], segs[:, 2:], _LO, _HI)
+        if len(a):
+            self._pending.append(np.hstack([a, b]))
+            self._dirty = True
+
+    def flush(self):
+        """Emit one frame showing the whole screen."""
+        self._check()
+        if self._pending:
+            batch = np.concatenate(self._pending)
+            self._pending = []
+            self._draw(batch)
+        self._emit()
+        self.frames += 1
+        self._dirty = False
+
+    def close(self):
+        """Emit what was not flushed yet, then release the output. Idempotent."""
+        if self.closed:
+            return
+        try:
+            if self._dirty:
+                self.flush()
+        finally:
+            self.closed = True
+            self._finish()
+
+    # hooks --------------------------------------------------------------
+
+    def _erase(self):
+        pass
+
+    def _draw(self, segs):
+        pass
+
+    def _emit(self):
+        pass
+
+    def _finish(self):
+        pass
