@@ -448,7 +448,16 @@ class Runtime:
 
     def restore(self, snap):
         (user, roots, view), world = snap
-        user, roots, view = copy.deepcopy((user, roots, view))
+        # tracks keep their identity (a Blender track is its F-curves): the live
+        # track takes the snapshot's marks, and references to it stay references
+        memo = {}
+        for key, value in user.items():
+            live = self.G.get(key)
+            if value is not live and hasattr(value, "assign") and hasattr(live, "assign"):
+                if live.marks() != value.marks() or live.nvalues != value.nvalues:
+                    live.assign(value)
+                memo[id(value)] = live
+        user, roots, view = copy.deepcopy((user, roots, view), memo)
         self.G.update(user)
         self.roots = roots
         self.view = view
