@@ -232,7 +232,14 @@ class Runtime:
 
     # ------------------------------------------------------------- running
     def compile(self, text, filename="<input>", line_offset=0):
-        self.sources[filename] = ("\n" * line_offset + text) if line_offset else text
+        if line_offset:
+            # the interactive prompt numbers lines across the session: keep the
+            # earlier statements' lines so errors in their code still show them
+            lines = self.sources.get(filename, "").split("\n")[:line_offset]
+            lines += [""] * (line_offset - len(lines))
+            self.sources[filename] = "\n".join(lines + text.split("\n"))
+        else:
+            self.sources[filename] = text
         items = parse(text, filename, line_offset)
         lines = self.sources[filename].split("\n")
         return self.compiler.compile_unit(items, filename, lines)
