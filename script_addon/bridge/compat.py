@@ -82,9 +82,12 @@ def new_fcurve(id_data, data_path, index=0, group=""):
         if SLOTTED:
             fc = curves.new(data_path, index=index)
             if group:
-                grp = curves.groups.get(group) if hasattr(curves, "groups") else None
-                if grp is None and hasattr(curves, "groups"):
-                    grp = curves.groups.new(group)
+                # groups belong to the channelbag, not to its F-curve collection
+                ad = id_data.animation_data
+                bag = _channelbag(ad.action, ad.action_slot, False)
+                grp = bag.groups.get(group) if bag is not None else None
+                if grp is None and bag is not None:
+                    grp = bag.groups.new(group)
                 if grp is not None:
                     fc.group = grp
         else:
