@@ -5,6 +5,11 @@ The device (regis, vs100 or none) is chosen when ``initdisplay()`` opens it and
 held as ``rt.display``. Drawing, clearing or flushing with no display open is an
 error that says to call ``initdisplay()``; ``closedisplay()`` with none open does
 nothing. See docs/display.md.
+
+While ``rt.options["mute_display"]`` is true (a bool, or a callable asked at
+each call), every display built-in does nothing and cannot fail: Blender
+sessions set it while they re-run cycles whose frames were already written
+(seeking backward), as they mute ``print`` then.
 """
 
 from __future__ import annotations
@@ -20,6 +25,12 @@ from .registry import builtin
 G = "display"
 
 
+def _muted(rt) -> bool:
+    """Is the display muted (re-run cycles inside Blender)?"""
+    mute = (getattr(rt, "options", None) or {}).get("mute_display")
+    return bool(mute() if callable(mute) else mute)
+
+
 def _device(rt, name):
     dev = getattr(rt, "display", None)
     if dev is None or dev.closed:
@@ -32,6 +43,8 @@ def _device(rt, name):
          "SCRIPT_DISPLAY (regis, vs100, none; default none); if one is open, "
          "clear it.", G)
 def initdisplay(rt):
+    if _muted(rt):
+        return 0.0
     dev = getattr(rt, "display", None)
     if dev is not None and not dev.closed:
         dev.clear()
@@ -42,12 +55,16 @@ def initdisplay(rt):
 
 @builtin("cleardisplay", "", "Erase the screen.", G)
 def cleardisplay(rt):
+    if _muted(rt):
+        return 0.0
     _device(rt, "cleardisplay").clear()
     return 0.0
 
 
 @builtin("flushdisplay", "", "Send out the screen as one frame.", G)
 def flushdisplay(rt):
+    if _muted(rt):
+        return 0.0
     _device(rt, "flushdisplay").flush()
     return 0.0
 
@@ -55,6 +72,8 @@ def flushdisplay(rt):
 @builtin("closedisplay", "", "Write any frame not yet flushed and close the "
          "display.", G)
 def closedisplay(rt):
+    if _muted(rt):
+        return 0.0
     close_display(rt)
     return 0.0
 
@@ -62,6 +81,8 @@ def closedisplay(rt):
 @builtin("displayline", "r r r r", "Draw a line from (x0,y0) to (x1,y1) in display "
          "coordinates (0..640 x 0..480, origin bottom left).", G)
 def displayline(rt, x0, y0, x1, y1):
+    if _muted(rt):
+        return 0.0
     dev = _device(rt, "displayline")
     if not all(math.isfinite(v) for v in (x0, y0, x1, y1)):
         raise ScriptRuntimeError("displayline: coordinates must be finite numbers")
@@ -72,6 +93,8 @@ def displayline(rt, x0, y0, x1, y1):
 @builtin("displayobj", "s", "Draw the wireframe of an object and everything under "
          "it through the current view (backface culled if setbackface is on).", G)
 def displayobj(rt, name):
+    if _muted(rt):
+        return 0.0
     dev = _device(rt, "displayobj")
     world = getattr(rt, "world", None)
     if world is None:

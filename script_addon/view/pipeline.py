@@ -391,6 +391,96 @@ class Viewing:
         }
 
 
+    @classmethod
+    def from_camera_params(cls, params, backface=False) -> "Viewing":
+        """The viewing state that draws what a Blender camera sees.
+
+        The inverse of :meth:`blender_camera_params`, from plain numbers (no
+        bpy): ``matrix_world`` (4x4, rows; or ``location`` + ``rotation_matrix``),
+        ``type`` (only ``'PERSP'``), ``lens`` with ``sensor_width`` /
+        ``sensor_height`` (or ``angle``, Blender's angle for the sensor fit),
+        ``sensor_fit`` (``'AUTO'``, ``'HORIZONTAL'``, ``'VERTICAL'``),
+        ``shift_x``, ``shift_y``, ``clip_start``, ``clip_end``,
+        ``resolution_x``, ``resolution_y``, ``pixel_aspect_x``,
+        ``pixel_aspect_y``. Missing keys take Blender's defaults.
+
+        The camera's frame becomes the window (as tangent extents) and the
+        image maps onto the display as a picture: the viewport is the largest
+        rectangle of the image's shape (``resolution_x : resolution_y``)
+        centred on the 640 x 480 display, the whole display for a 4:3 image.
+        So a point Blender renders at ``(u, v)`` of the image (0..1 from the
+        bottom left) is drawn at ``(vl + u (vr - vl), vb + v (vt - vb))``, and
+        ``Viewing.from_camera_params(v.blender_camera_params())`` projects
+        every point where ``v`` does. The camera's scale is ignored (its axes
+        are made orthonormal, -Z first, then +Y).
+        """
+        p = dict(params)
+        kind = str(p.get("type", "PERSP"))
+        if kind != "PERSP":
+            raise ScriptRuntimeError(
+                f"only a perspective camera can be drawn through the Script "
+                f"viewing pipeline (this camera is {kind})")
+        if "matrix_world" in p:
+            m = np.asarray(p["matrix_world"], dtype=float).reshape(4, 4)
+            rot, eye = m[:3, :3], m[:3, 3]
+        else:
+            rot = np.asarray(p.get("rotation_matrix", np.eye(3)), dtype=float)
+            eye = np.asarray(p.get("location", (0.0, 0.0, 0.0)), dtype=float)
+        if not (np.all(np.isfinite(rot)) and np.all(np.isfinite(eye))):
+            raise ScriptRuntimeError("camera: its transform is not finite")
+        back, y = rot[:, 2], rot[:, 1]
+        if np.linalg.norm(back) <= _EPS:
+            raise ScriptRuntimeError("camera: its transform has zero scale")
+        forward = -_unit(back)
+        up = y - forward * np.dot(y, forward)
+        if np.linalg.norm(up) <= 1e-9 * max(np.linalg.norm(y), _EPS):
+            raise ScriptRuntimeError("camera: its transform has zero scale")
+
+        fit = str(p.get("sensor_fit", "AUTO"))
+        rx = float(p.get("resolution_x", 1920))
+        ry = float(p.get("resolution_y", 1080))
+        aspx = float(p.get("pixel_aspect_x", 1.0))
+        aspy = float(p.get("pixel_aspect_y", 1.0))
+        if min(rx, ry, aspx, aspy) <= 0.0:
+            raise ScriptRuntimeError("camera: the render size must be positive")
+        if "lens" in p:
+            sensor = float(p.get("sensor_height", 24.0) if fit == "VERTICAL"
+                           else p.get("sensor_width", 36.0))
+            lens = float(p["lens"])
+            k = sensor / lens if lens > 0.0 else math.nan   # 2 tan(angle / 2)
+        else:
+            angle = float(p["angle"])
+            k = 2.0 * math.tan(angle / 2.0) if 0.0 < angle < math.pi else math.nan
+        if not (math.isfinite(k) and k > 0.0):
+            raise ScriptRuntimeError("camera: its field of view must be positive")
+        horizontal = (fit == "HORIZONTAL"
+                      or (fit == "AUTO" and aspx * rx >= aspy * ry))
+        # Blender's view plane (BKE_camera_params_compute_viewplane), per unit
+        # distance in front of the camera
+        ycor = aspy / aspx
+        viewfac = rx if horizontal else ycor * ry
+        t = k / viewfac
+        dx = float(p.get("shift_x", 0.0)) * viewfac
+        dy = float(p.get("shift_y", 0.0)) * viewfac
+        tangents = ((-0.5 * rx + dx) * t, (0.5 * rx + dx) * t,
+                    (-0.5 * ycor * ry + dy) * t, (0.5 * ycor * ry + dy) * t)
+
+        view = cls()
+        view._set_depth("camera", float(p.get("clip_start", 0.1)),
+                        float(p.get("clip_end", 1000.0)))
+        view._set_frame(eye, forward, up)
+        view.window_tangents = tuple(float(x) for x in tangents)
+        a = rx / ry
+        if a >= DISPLAY_WIDTH / DISPLAY_HEIGHT:
+            w, h = DISPLAY_WIDTH, DISPLAY_WIDTH / a
+        else:
+            w, h = DISPLAY_HEIGHT * a, DISPLAY_HEIGHT
+        x0, y0 = (DISPLAY_WIDTH - w) / 2.0, (DISPLAY_HEIGHT - h) / 2.0
+        view.viewport = (x0, x0 + w, y0, y0 + h)
+        view.backface = bool(backface)
+        return view
+
+
 def _quaternion(m):
     """(w, x, y, z) of a 3x3 rotation matrix (Shepperd's method)."""
     tr = m[0, 0] + m[1, 1] + m[2, 2]
