@@ -1,0 +1,62 @@
+"""Operators of the Controls panel.
+
+``script_anim.control_press``   press a program's ``button(NAME)``: it reads 1
+                                during the next activation cycle
+``script_anim.controls_reset``  give a program's sliders, menus and text fields
+                                their default values again
+
+Sliders, menus and text fields need no operator: they are properties of
+``scene.script_anim.controls`` (see ``script_addon/bridge/ui_state.py``).
+"""
+
+from __future__ import annotations
+
+from bpy.props import StringProperty
+from bpy.types import Operator
+
+from ..script_addon.bridge import session as S
+from ..script_addon.bridge import ui_state
+
+
+def _session(context, program):
+    sess = S.SESSIONS.get(program)
+    if sess is None or sess.rt is None or sess.scene_name != context.scene.name:
+        return None
+    return sess
+
+
+class SCRIPT_ANIM_OT_control_press(Operator):
+    """Press the button: the program's button() reads 1 in the next frame"""
+
+    bl_idname = "script_anim.control_press"
+    bl_label = "Press Button"
+
+    program: StringProperty(name="Program", options={"SKIP_SAVE"})
+    control: StringProperty(name="Control", options={"SKIP_SAVE"})
+
+    def execute(self, context):
+        sess = _session(context, self.program)
+        ui = ui_state.ui_of_session(sess)
+        if ui is None or self.control not in getattr(sess.rt, "controls", {}):
+            self.report({"WARNING"}, f"No running program has a button '{self.control}'")
+            return {"CANCELLED"}
+        ui.press(self.control)
+        ui_state.tag_redraw()
+        return {"FINISHED"}
+
+
+class SCRIPT_ANIM_OT_controls_reset(Operator):
+    """Give the program's controls their default values again"""
+
+    bl_idname = "script_anim.controls_reset"
+    bl_label = "Reset Controls"
+
+    program: StringProperty(name="Program", options={"SKIP_SAVE"})
+
+    def execute(self, context):
+        ui_state.reset_items(context.scene, self.program or None)
+        ui_state.tag_redraw()
+        return {"FINISHED"}
+
+
+classes = (SCRIPT_ANIM_OT_control_press, SCRIPT_ANIM_OT_controls_reset)

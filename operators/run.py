@@ -1,0 +1,181 @@
+"""Running a Text as a Script program, and the timeline buttons of the panel.
+
+``script_anim.run_text``  compile the text, run its top level, bind its plays
+                          to the timeline (running it again replaces the run)
+``script_anim.rewind``    go to the scene's first frame
+``script_anim.stop``      the Stop button: ``interrupt()`` becomes 1
+``script_anim.reset``     remove what the program created, unbind it
+``script_anim.log_to_text``  copy the program's whole output log into a Text
+
+On a Script error the text cursor goes to the error's line and column, the
+message is reported and the panel shows it; nothing is raised into Blender.
+"""
+
+from __future__ import annotations
+
+import bpy
+from bpy.props import StringProperty
+from bpy.types import Operator
+
+from ..script_addon.bridge import session as S
+from ..script_addon.bridge import ui_state
+
+
+def text_of(context, name=""):
+    """The Text named ``name``, else the one of the Text Editor in ``context``."""
+    if name:
+        return bpy.data.texts.get(name)
+    text = getattr(context, "edit_text", None)
+    if text is None:
+        space = getattr(context, "space_data", None)
+        text = getattr(space, "text", None) if space is not None else None
+    return text
+
+
+def session_of(context, name=""):
+    text = text_of(context, name)
+    return S.SESSIONS.get(text.name) if text is not None else None
+
+
+def first_line(error):
+    return error.format().split("\n", 1)[0]
+
+
+def jump_to_error(text, error, space=None):
+    """Put ``text``'s cursor on the error's line and column; True if it moved.
+
+    Only errors located in ``text`` itself move the cursor (an error in a
+    data file names that file instead)."""
+    if error is None or error.line is None or error.file != text.name:
+        return False
+    nlines = len(text.lines)
+    line = min(max(int(error.line) - 1, 0), max(nlines - 1, 0))
+    length = len(text.lines[line].body) if nlines else 0
+    col = min(max(int(error.col or 1) - 1, 0), length)
+    text.current_line_index = line
+    text.cursor_set(line, character=col)
+    text.select_set(line, col, line, col)
+    if space is not None and getattr(space, "type", "") == "TEXT_EDITOR":
+        visible = max(int(getattr(space, "visible_lines", 0) or 0), 1)
+        if not space.top <= line < space.top + visible:
+            space.top = max(0, line - visible // 2)
+    return True
+
+
+class SCRIPT_ANIM_OT_run_text(Operator):
+    """Run the text as a Script program: its top level now, its plays on the timeline"""
+
+    bl_idname = "script_anim.run_text"
+    bl_label = "Run Script"
+    bl_options = {"REGISTER"}
+
+    text: StringProperty(name="Text", description="Text to run (default: the edited one)",
+                         options={"SKIP_SAVE"})
+
+    @classmethod
+    def poll(cls, context):
+        return context.scene is not None
+
+    def execute(self, context):
+        text = text_of(context, self.text)
+        if text is None:
+            self.report({"ERROR"}, "No text to run: open a Script program in the Text Editor")
+            return {"CANCELLED"}
+        scene = context.scene
+        try:
+            sess = S.run_text(text, scene, **ui_state.run_settings(scene, context))
+        except Exception as e:  # noqa: BLE001 - never raise into Blender
+            self.report({"ERROR"}, f"Script: internal error: {type(e).__name__}: {e}")
+            return {"CANCELLED"}
+        ui_state.tag_redraw()
+        if sess.error is not None:
+            jump_to_error(text, sess.error, getattr(context, "space_data", None))
+            self.report({"ERROR"}, first_line(sess.error))
+            return {"CANCELLED"}
+        plays = len(sess.roots)
+        self.report({"INFO"}, f"Ran {text.name}" + (f": {plays} play(s) on the timeline"
+                                                   if plays else ""))
+        return {"FINISHED"}
+
+
+class SCRIPT_ANIM_OT_rewind(Operator):
+    """Go to the first frame of the scene"""
+
+    bl_idname = "script_anim.rewind"
+    bl_label = "Rewind"
+
+    @classmethod
+    def poll(cls, context):
+        return context.scene is not None
+
+    def execute(self, context):
+        scene = context.scene
+        scene.frame_set(scene.frame_start)
+        return {"FINISHED"}
+
+
+class SCRIPT_ANIM_OT_stop(Operator):
+    """Stop: interrupt() becomes 1 for the program's plays, which may end themselves"""
+
+    bl_idname = "script_anim.stop"
+    bl_label = "Stop"
+
+    text: StringProperty(name="Text", options={"SKIP_SAVE"})
+
+    def execute(self, context):
+        sess = session_of(context, self.text)
+        sessions = [sess] if sess is not None else S.sessions_of(context.scene)
+        sessions = [s for s in sessions if s.rt is not None]
+        if not sessions:
+            self.report({"WARNING"}, "No Script program is running")
+            return {"CANCELLED"}
+        for s in sessions:
+            s.stop()
+        ui_state.tag_redraw()
+        return {"FINISHED"}
+
+
+class SCRIPT_ANIM_OT_reset(Operator):
+    """Remove the objects the program created, give back the scene's own, unbind it"""
+
+    bl_idname = "script_anim.reset"
+    bl_label = "Reset"
+
+    text: StringProperty(name="Text", options={"SKIP_SAVE"})
+
+    def execute(self, context):
+        sess = session_of(context, self.text)
+        if sess is None:
+            self.report({"WARNING"}, "This text has not been run")
+            return {"CANCELLED"}
+        try:
+            sess.reset()
+        except Exception as e:  # noqa: BLE001
+            self.report({"ERROR"}, f"Script: internal error: {type(e).__name__}: {e}")
+            return {"CANCELLED"}
+        ui_state.tag_redraw()
+        return {"FINISHED"}
+
+
+class SCRIPT_ANIM_OT_log_to_text(Operator):
+    """Copy the program's whole output log into a text block"""
+
+    bl_idname = "script_anim.log_to_text"
+    bl_label = "Log to Text"
+
+    text: StringProperty(name="Text", options={"SKIP_SAVE"})
+
+    def execute(self, context):
+        sess = session_of(context, self.text)
+        if sess is None:
+            self.report({"WARNING"}, "This text has not been run")
+            return {"CANCELLED"}
+        name = f"{sess.key} log"
+        log = bpy.data.texts.get(name) or bpy.data.texts.new(name)
+        log.from_string("\n".join(sess.log) + "\n")
+        self.report({"INFO"}, f"Log copied to the text '{log.name}'")
+        return {"FINISHED"}
+
+
+classes = (SCRIPT_ANIM_OT_run_text, SCRIPT_ANIM_OT_rewind, SCRIPT_ANIM_OT_stop,
+           SCRIPT_ANIM_OT_reset, SCRIPT_ANIM_OT_log_to_text)

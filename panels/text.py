@@ -1,0 +1,198 @@
+"""The Text Editor sidebar's *Script* tab: running a program, its log, its events.
+
+``TEXT_PT_script_run``     Run, Play/Pause, Rewind, Stop, Bake, Reset; the
+                           display device and output path of the scene; the
+                           status, the error and the last lines of the log
+``TEXT_PT_script_events``  the live event tree (script, ``t``, children
+                           indented, stopped ones marked) and the globals,
+                           redrawn as the timeline moves (a ``frame_change_post``
+                           handler of ``bridge/ui_state.py`` tags the editors)
+
+The functions :func:`status_lines`, :func:`log_tail`, :func:`event_lines` and
+:func:`global_lines` compute what the panels show, for the panels and tests.
+"""
+
+from __future__ import annotations
+
+import bpy
+from bpy.types import Panel
+
+from ..script_addon.bridge import session as S
+from ..script_addon.runtime import events as _events
+
+LOG_LINES = 12
+CATEGORY = "Script"
+
+
+def operator_available(idname):
+    """Is the operator ``module.name`` registered (another part may be absent)?"""
+    module, _, name = idname.partition(".")
+    try:
+        return name in dir(getattr(bpy.ops, module))
+    except Exception:  # noqa: BLE001
+        return False
+
+
+def session_of_text(text):
+    return S.SESSIONS.get(text.name) if text is not None else None
+
+
+# ------------------------------------------------------------- data
+def status_lines(sess, scene):
+    """One or two lines on the state of the program of the panel's text."""
+    if sess is None or sess.rt is None:
+        return ["Not running: press Run Script"]
+    frame = scene.frame_current
+    live = sum(1 for r in sess.roots if not r.dead)
+    lines = []
+    if sess.error is not None:
+        lines.append("Stopped by an error")
+    elif sess.roots:
+        lines.append(f"{live} of {len(sess.roots)} play(s) running, frame {frame} "
+                     f"(cycle {sess.cycles_for(frame)})")
+    else:
+        lines.append("Ran; no play is bound to the timeline")
+    if sess.rt.interrupted:
+        lines.append("Stop requested: interrupt() is 1")
+    return lines
+
+
+def log_tail(sess, n=LOG_LINES):
+    """The last ``n`` lines of the program's output log (prints and errors)."""
+    if sess is None:
+        return []
+    log = list(sess.log)
+    partial = getattr(sess, "_partial", "")
+    if partial:
+        log.append(partial)
+    return log[-n:] if n else log
+
+
+def event_lines(sess):
+    """``(depth, text)`` of every instance of the event tree, depth first."""
+    if sess is None:
+        return []
+    rows = []
+    for depth, name, t, stopped in sess.event_rows():
+        rows.append((depth, f"{name}  stopped" if stopped else f"{name}  t={t:g}"))
+    return rows
+
+
+def describe(value):
+    """A global's value as the panel shows it."""
+    if isinstance(value, float):
+        return f"{value:g}"
+    if isinstance(value, str):
+        return '"' + value.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
+    if value is None:
+        return "(unset)"
+    if isinstance(value, _events.Instance):
+        return (f"event {value.script.name} stopped" if value.dead
+                else f"event {value.script.name} t={value.t:g}")
+    try:
+        n = len(value)
+    except TypeError:
+        return type(value).__name__
+    return f"track, {n} mark{'s' if n != 1 else ''}"
+
+
+def global_lines(sess):
+    """``name = value`` of every global of the program, sorted by name."""
+    if sess is None or sess.rt is None:
+        return []
+    return [f"{name} = {describe(value)}" for name, value in sorted(sess.rt.globals.items())]
+
+
+# ------------------------------------------------------------- panels
+class _ScriptTab:
+    bl_space_type = "TEXT_EDITOR"
+    bl_region_type = "UI"
+    bl_category = CATEGORY
+
+
+def _lines_box(layout, lines, alert=False):
+    box = layout.box()
+    col = box.column(align=True)
+    col.alert = alert
+    for line in lines:
+        col.label(text=line.replace("\t", "    "))
+    return box
+
+
+class TEXT_PT_script_run(_ScriptTab, Panel):
+    bl_label = "Script"
+    bl_order = 0
+
+    def draw(self, context):
+        layout = self.layout
+        scene = context.scene
+        text = getattr(context.space_data, "text", None)
+        sess = session_of_text(text)
+
+        col = layout.column(align=True)
+        row = col.row(align=True)
+        row.enabled = text is not None
+        row.scale_y = 1.3
+        row.operator("script_anim.run_text", text="Run Script", icon="PLAY")
+
+        row = col.row(align=True)
+        playing = bool(context.screen and context.screen.is_animation_playing)
+        row.operator("screen.animation_play", text="Pause" if playing else "Play",
+                     icon="PAUSE" if playing else "PLAY")
+        row.operator("script_anim.rewind", text="Rewind", icon="REW")
+        row.operator("script_anim.stop", text="Stop", icon="CANCEL")
+
+        row = col.row(align=True)
+        if operator_available("script_anim.bake"):
+            row.operator("script_anim.bake", text="Bake", icon="KEYINGSET")
+        else:
+            sub = row.row(align=True)
+            sub.enabled = False
+            sub.label(text="Bake (unavailable)")
+        row.operator("script_anim.reset", text="Reset", icon="LOOP_BACK")
+
+        settings = scene.script_anim
+        col = layout.column()
+        col.use_property_split = True
+        col.prop(settings, "display")
+        col.prop(settings, "output")
+
+        if text is None:
+            layout.label(text="Open or create a text to run it")
+            return
+        for line in status_lines(sess, scene):
+            layout.label(text=line)
+        if sess is not None and sess.error is not None:
+            _lines_box(layout, sess.error.format().split("\n"), alert=True)
+        tail = log_tail(sess)
+        if tail:
+            row = layout.row()
+            row.label(text="Output")
+            row.operator("script_anim.log_to_text", text="", icon="TEXT")
+            _lines_box(layout, tail)
+
+
+class TEXT_PT_script_events(_ScriptTab, Panel):
+    bl_label = "Events"
+    bl_order = 2
+    bl_options = {"DEFAULT_CLOSED"}
+
+    def draw(self, context):
+        layout = self.layout
+        sess = session_of_text(getattr(context.space_data, "text", None))
+        rows = event_lines(sess)
+        col = layout.column(align=True)
+        if not rows:
+            col.label(text="No events")
+        for depth, line in rows:
+            row = col.row(align=True)
+            if depth:
+                row.separator(factor=2.0 * depth)
+            row.label(text=line, icon="DOT" if "stopped" not in line else "X")
+        glob = global_lines(sess)
+        if glob:
+            layout.label(text="Globals")
+            _lines_box(layout, glob)
+
+
+classes = (TEXT_PT_script_run, TEXT_PT_script_events)

@@ -1,0 +1,249 @@
+"""Interface building blocks (thesis §3.3): controls and logical input.
+
+The thesis builds interfaces from blocks: a parameter-control area (sliders,
+buttons), a menu-selection area, a prompt area, and logical input devices
+(valuators, buttons, 2-D/3-D locators, text). Script programs reach them with
+six built-ins:
+
+``slider(name, min, max [, default])``   the slider's value, in [min, max]
+``button(name)``                         1 in the activation after a press, else 0
+``menu(name, "a|b|c")``                  0-based index of the chosen item
+``textfield(name, default)``             the field's text
+``prompt(fmt, ...)``                     shows a line in the prompt area, returns 0
+``locator(name, i)``                     coordinate i (0, 1, 2) of an object or the 3D cursor
+
+Calling a control *declares* it: the runtime keeps every declared control in
+``rt.controls`` (name -> :class:`Control`, in declaration order), which is
+what Blender's Controls panel draws. A name has one kind for the whole
+session.
+
+Where the values come from is up to the host, an object kept as ``rt.ui``.
+This module's :class:`TerminalUI` serves the terminal interpreter: defaults,
+or the ``--set NAME=VALUE`` values (``rt.options["set"]``). A host replaces
+it by setting :data:`HOST` to a factory ``HOST(rt) -> ui or None``; the
+Blender bridge does so while the extension is registered (its UI reads the
+panel's values and real object positions). This module stays pure.
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass
+
+from ..errors import ScriptRuntimeError
+from ..runtime.printf import format_c
+from .registry import builtin
+
+GROUP = "ui"
+KINDS = ("slider", "button", "menu", "textfield", "locator")
+CURSOR = "cursor"          # locator name of the 3D cursor
+
+#: Factory the host installs: ``HOST(rt)`` returns a UI object for ``rt`` or
+#: None (then :class:`TerminalUI` is used). Set by the Blender bridge.
+HOST = None
+
+
+@dataclass
+class Control:
+    """A control declared by the running program."""
+
+    kind: str                 # one of KINDS
+    name: str
+    min: float = 0.0
+    max: float = 1.0
+    default: object = 0.0     # float, or str for a textfield
+    items: tuple = ()         # menu items
+
+    @property
+    def label(self) -> str:
+        if self.kind == "slider":
+            return f"{self.name} ({self.min:g} to {self.max:g})"
+        return self.name
+
+
+# ---------------------------------------------------------------- helpers
+def ui_of(rt):
+    """The UI host of ``rt``, created on first use."""
+    ui = getattr(rt, "ui", None)
+    if ui is None:
+        ui = HOST(rt) if HOST is not None else None
+        if ui is None:
+            ui = TerminalUI(rt)
+        rt.ui = ui
+    return ui
+
+
+def controls_of(rt) -> dict:
+    """``rt.controls``: name -> :class:`Control`, created on first use."""
+    controls = getattr(rt, "controls", None)
+    if controls is None:
+        controls = rt.controls = {}
+    return controls
+
+
+def declare(rt, control: Control) -> Control:
+    """Record ``control`` in ``rt.controls``; a name keeps its first kind."""
+    if not control.name:
+        raise ScriptRuntimeError(f"{control.kind}: a control needs a name")
+    controls = controls_of(rt)
+    old = controls.get(control.name)
+    if old is not None and old.kind != control.kind:
+        raise ScriptRuntimeError(
+            f"control '{control.name}' is a {old.kind}, it cannot also be a {control.kind}")
+    if old != control:
+        controls[control.name] = control
+    return controls[control.name]
+
+
+def split_items(text: str) -> tuple:
+    """``"a|b|c"`` -> ``("a", "b", "c")`` (items stripped of spaces)."""
+    items = tuple(part.strip() for part in text.split("|"))
+    if not text.strip() or any(not item for item in items):
+        raise ScriptRuntimeError(f"menu items must be words separated by '|', not {text!r}")
+    return items
+
+
+def clamp(x: float, lo: float, hi: float) -> float:
+    return lo if x < lo else hi if x > hi else x
+
+
+def menu_index(control: Control, value) -> int:
+    """A menu choice given as an index or an item name -> a valid index."""
+    if isinstance(value, str):
+        text = value.strip()
+        if text in control.items:
+            return control.items.index(text)
+        try:
+            value = float(text)
+        except ValueError:
+            raise ScriptRuntimeError(
+                f"menu '{control.name}' has no item {text!r} "
+                f"(items: {', '.join(control.items)})") from None
+    if value != int(value) or not 0 <= value < len(control.items):
+        raise ScriptRuntimeError(
+            f"menu '{control.name}': choice {value:g} is not an item index "
+            f"0 to {len(control.items) - 1}")
+    return int(value)
+
+
+def _number(control, text):
+    try:
+        return float(text)
+    except ValueError:
+        raise ScriptRuntimeError(
+            f"--set {control.name}={text}: {control.kind} '{control.name}' "
+            "needs a number") from None
+
+
+def parse_point(name, text) -> tuple:
+    """``"x,y,z"`` (commas or spaces, missing values 0) -> a 3-tuple."""
+    words = text.replace(",", " ").split()
+    try:
+        values = [float(w) for w in words]
+    except ValueError:
+        values = None
+    if values is None or len(values) > 3:
+        raise ScriptRuntimeError(f"--set {name}={text}: a locator takes up to three "
+                                 "numbers x,y,z")
+    return tuple(values + [0.0] * (3 - len(values)))
+
+
+# --------------------------------------------------------- terminal host
+class TerminalUI:
+    """Controls without a screen: defaults or ``--set NAME=VALUE`` values.
+
+    - slider, menu, textfield: the ``--set`` value, else the default;
+    - button: ``--set NAME=1`` (any non-zero number) presses it once: the
+      first call of ``button(NAME)`` returns 1, later calls 0;
+    - locator: ``--set NAME=x,y,z`` gives the position, else the origin;
+    - prompt: the line goes to standard error, once each time it changes.
+    """
+
+    def __init__(self, rt):
+        self.rt = rt
+        self.sets = dict((getattr(rt, "options", None) or {}).get("set") or {})
+        self.prompt_text = ""
+        self._consumed = set()
+
+    def number(self, control: Control) -> float:
+        """Current value of a slider (unclamped) or a menu (an index)."""
+        text = self.sets.get(control.name)
+        if text is None:
+            return float(control.default)
+        if control.kind == "menu":
+            return float(menu_index(control, text))
+        return _number(control, text)
+
+    def text(self, control: Control) -> str:
+        text = self.sets.get(control.name)
+        return control.default if text is None else text
+
+    def pressed(self, control: Control) -> bool:
+        text = self.sets.get(control.name)
+        if text is None or control.name in self._consumed:
+            return False
+        self._consumed.add(control.name)
+        return _number(control, text) != 0.0
+
+    def prompt(self, text: str) -> None:
+        if text != self.prompt_text:
+            self.prompt_text = text
+            err = getattr(self.rt, "_err", None) or sys.stderr.write
+            err(text if text.endswith("\n") else text + "\n")
+
+    def locator(self, name: str) -> tuple:
+        text = self.sets.get(name)
+        return (0.0, 0.0, 0.0) if text is None else parse_point(name, text)
+
+
+# -------------------------------------------------------------- built-ins
+@builtin("slider", "s r r r?", "A slider named NAME from MIN to MAX: its current value "
+         "(DEFAULT, or MIN, until it is moved; --set NAME=V in the terminal).", GROUP)
+def slider(rt, name, lo, hi, default=None):
+    if lo > hi:
+        raise ScriptRuntimeError(f"slider '{name}': minimum {lo:g} is above maximum {hi:g}")
+    default = lo if default is None else clamp(default, lo, hi)
+    c = declare(rt, Control("slider", name, lo, hi, default))
+    return clamp(float(ui_of(rt).number(c)), lo, hi)
+
+
+@builtin("button", "s", "A push button named NAME: 1 in the activation cycle after a "
+         "press, else 0 (--set NAME=1 presses it once in the terminal).", GROUP)
+def button(rt, name):
+    c = declare(rt, Control("button", name, 0.0, 1.0, 0.0))
+    return 1.0 if ui_of(rt).pressed(c) else 0.0
+
+
+@builtin("menu", "s s", "A menu named NAME with items \"a|b|c\": the 0-based index of "
+         "the chosen item (0 until one is chosen; --set NAME=INDEX or NAME=ITEM).", GROUP)
+def menu(rt, name, items):
+    options = split_items(items)
+    c = declare(rt, Control("menu", name, 0.0, float(len(options) - 1), 0.0, options))
+    index = ui_of(rt).number(c)
+    return float(menu_index(c, index))
+
+
+@builtin("textfield", "s s", "A text field named NAME: its text (DEFAULT until it is "
+         "edited; --set NAME=TEXT).", GROUP, returns="s")
+def textfield(rt, name, default):
+    c = declare(rt, Control("textfield", name, 0.0, 0.0, default))
+    value = ui_of(rt).text(c)
+    return value if isinstance(value, str) else str(value)
+
+
+@builtin("prompt", "s a*", "Show a line in the prompt area (printf format and "
+         "arguments, as print); returns 0.", GROUP)
+def prompt(rt, fmt, *args):
+    ui_of(rt).prompt(format_c(fmt, args).rstrip("\n"))
+    return 0.0
+
+
+@builtin("locator", "s r", "Coordinate I (0 x, 1 y, 2 z) of the world position of the "
+         "object NAME, or of the 3D cursor for \"cursor\" (--set NAME=x,y,z).", GROUP)
+def locator(rt, name, i):
+    if i not in (0.0, 1.0, 2.0):
+        raise ScriptRuntimeError(f"locator coordinate must be 0, 1 or 2, not {i:g}")
+    if not name:
+        raise ScriptRuntimeError("locator: a locator needs an object name or \"cursor\"")
+    declare(rt, Control("locator", name, 0.0, 0.0, 0.0))
+    return float(ui_of(rt).locator(name)[int(i)])
