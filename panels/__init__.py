@@ -12,7 +12,7 @@ import importlib
 from ..script_addon import bridge
 
 #: Family modules in registration order (e.g. "text_editor").
-MODULES: tuple[str, ...] = ()
+MODULES: tuple[str, ...] = ("text", "controls", "graph")
 
 _modules = [importlib.import_module("." + name, __name__) for name in MODULES]
 

@@ -165,7 +165,7 @@ def main(argv=None, stdin=None, stdout=None, stderr=None):
     try:
         args = build_parser().parse_args(argv)
         if args.render:
-            from .render import render_main
+            from .bridge.headless import render_main
             return render_main(args, stdout, stderr)
         rt = make_runtime(args, out=stdout.write if stdout is not sys.stdout else None,
                           err=stderr.write, stdin=stdin)

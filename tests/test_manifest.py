@@ -139,7 +139,22 @@ def test_built_package_installs_and_enables_as_an_extension(built_package, tmp_p
         module = sys.modules[name]
         assert module.__file__.startswith({str(tmp_path)!r}), module.__file__
         assert sys.modules[name + ".script_addon.bridge"]
+        # a sample runs through the installed extension's session API
+        import os
+        session = sys.modules[name + ".script_addon.bridge.session"]
+        sample = os.path.join(os.path.dirname(module.__file__), "samples", "hello.s")
+        sess = session.run_file(sample, bpy.context.scene)
+        assert sess.error is None, sess.error
+        bpy.context.scene.frame_set(5)
+        assert list(sess.log) == ["Script says hello; counting to 5", "done"] + [
+            f"t={{t}}  t^2={{t * t}}" for t in range(5)], list(sess.log)
+        # the UI parts are there: preferences, console language, panels
+        prefs = bpy.context.preferences.addons[name].preferences
+        assert (prefs.trusted, prefs.budget, prefs.display) == (True, 10.0, "NONE")
+        assert sys.modules["console_script"].__name__ == name + ".script_addon.bridge.console"
+        assert hasattr(bpy.types, "TEXT_PT_script_run")
         bpy.ops.preferences.addon_disable(module=name)
+        assert "console_script" not in sys.modules
         assert addon_utils.check(name) == (False, False), addon_utils.check(name)
         print("ok")
     """)

@@ -43,6 +43,23 @@ def _state():
         "menus": menus,
         "keymaps": keymaps,
         "ops": sorted(dir(bpy.ops.script)) if hasattr(bpy.ops, "script") else [],
+        "script_anim_ops": sorted(dir(bpy.ops.script_anim)),
+        **_ui_state(),
+    }
+
+
+def _ui_state():
+    """What the UI families add outside bpy.types: the console language modules,
+    the CLI command, the built-ins' UI host and the preferences id."""
+    from script_addon.bridge import cli_command, ui_state
+    from script_addon.builtins import ui
+
+    return {
+        "console_languages": sorted(n for n in sys.modules
+                                    if n.startswith(("console_", "_console_"))),
+        "cli_command": cli_command.registered(),
+        "ui_host": ui.HOST,
+        "preferences_id": ui_state.PREFERENCES_ID,
     }
 
 
@@ -64,6 +81,28 @@ def test_register_unregister_three_times_leaves_blender_as_it_was(addon_module, 
             for cls in getattr(module, "classes", ()):
                 assert not cls.is_registered, cls
         assert _state() == before
+
+
+def test_ui_families_register_what_they_add(addon):
+    import bpy
+
+    from script_addon.bridge import cli_command, console, ui_state
+    from script_addon.builtins import ui
+
+    assert isinstance(bpy.context.scene.script_anim, ui_state.SCRIPT_ANIM_PG_settings)
+    assert ui_state.on_frame_change_post in bpy.app.handlers.frame_change_post
+    assert ui_state.on_depsgraph_update_post in bpy.app.handlers.depsgraph_update_post
+    for handler in (ui_state.on_frame_change_post, ui_state.on_depsgraph_update_post):
+        assert hasattr(handler, "_bpy_persistent"), handler   # @persistent
+    assert sys.modules["console_script"] is console is sys.modules["_console_script"]
+    assert cli_command.registered()
+    assert ui.HOST is ui_state.blender_ui
+    assert ui_state.PREFERENCES_ID == "script_animation"
+    assert {"run_text", "rewind", "stop", "reset", "log_to_text", "control_press",
+            "controls_reset"} <= set(dir(bpy.ops.script_anim))
+    for name in ("TEXT_PT_script_run", "TEXT_PT_script_events", "TEXT_PT_script_controls",
+                 "VIEW3D_PT_script_controls"):
+        assert hasattr(bpy.types, name), name
 
 
 def test_addon_fixture_registers(addon):

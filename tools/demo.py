@@ -9,10 +9,14 @@ the command it runs and the files it wrote:
    camera as a DEC VT125 ReGIS stream, ``out/dm.rgs`` (replay it with
    ``python -m script_addon.devices.replay out/dm.rgs`` on a ReGIS terminal).
 2. ``vs100``: the same frames as DEC VS100 bitmaps, ``out/vs100/frame_NNNN.xbm``.
+3. ``render``: the program run inside Blender's ``bpy`` module, rendered
+   headless frame by frame, ``out/frames/frame_NNNN.png`` (and the motion file
+   ``out/frames/motion.json``).
+4. ``mp4``: those frames encoded by Blender's FFmpeg, ``out/dm.mp4``.
+5. ``sheet``: a contact sheet of the sequence like Figure 3-1, ``out/dm_sheet.png``.
 
-More steps (a Blender render, an MP4, a contact sheet) are added to
-:data:`STEPS`; a step is a name, a one-line description and a function
-``fn(ctx) -> [paths written]``.
+A step is a name, a one-line description and a function
+``fn(ctx) -> [paths written]``, listed in :data:`STEPS`.
 
 Usage: ``python tools/demo.py [--out DIR] [--frames N] [--only STEP,...]
 [interpreter options...]``; options the demo does not know are passed on to
@@ -79,6 +83,60 @@ def step_vs100(ctx: Context) -> list:
     return sorted(folder.glob("frame_*.xbm"))
 
 
+def step_render(ctx: Context) -> list:
+    """Headless render of every frame in the bpy module."""
+    folder = ctx.out / "frames"
+    folder.mkdir(parents=True, exist_ok=True)
+    for old in folder.glob("frame_*.png"):
+        old.unlink()
+    frames = ctx.frames if ctx.frames is not None else _play_length()
+    cmd = [sys.executable, "-m", "script_addon", PROGRAM, "--render", str(folder),
+           "--frames", f"1:{frames}", *ctx.extra]
+    print("demo: " + " ".join(["python", *cmd[1:]]), flush=True)
+    code = subprocess.run(cmd, cwd=ROOT).returncode
+    if code:
+        raise StepFailed(code)
+    return sorted(folder.glob("frame_*.png")) + [folder / "motion.json"]
+
+
+def _play_length() -> int:
+    """How many frames the demo plays before it stops by itself."""
+    import io
+    sys.path.insert(0, str(ROOT))
+    from script_addon.runtime.interp import Runtime
+    rt = Runtime(out=io.StringIO().write, options={"no_signals": True})
+    rt.current_dir = str((ROOT / PROGRAM).parent)
+    rt.load_builtins_file(ROOT / "samples" / "script_builtins.py")
+    rt.run_file(ROOT / PROGRAM)
+    return max(1, rt.frames_played)
+
+
+def _bpy_step(code: str, *args) -> None:
+    cmd = [sys.executable, "-c", code, *map(str, args)]
+    print(f"demo: python -c <{code.split(';')[1].strip()}> " + " ".join(map(str, args)),
+          flush=True)
+    status = subprocess.run(cmd, cwd=ROOT).returncode
+    if status:
+        raise StepFailed(status)
+
+
+def step_mp4(ctx: Context) -> list:
+    """The rendered frames as an MP4, through Blender's FFmpeg."""
+    path = ctx.out / "dm.mp4"
+    _bpy_step("import sys; from script_addon.bridge.movie import encode_mp4; "
+              "encode_mp4(sys.argv[1], sys.argv[2], 24)", ctx.out / "frames", path)
+    return [path]
+
+
+def step_sheet(ctx: Context) -> list:
+    """A contact sheet of the rendered sequence, like the thesis's Figure 3-1."""
+    path = ctx.out / "dm_sheet.png"
+    _bpy_step("import sys; from script_addon.bridge.movie import contact_sheet; "
+              "contact_sheet(sys.argv[1], sys.argv[2], columns=4, count=12)",
+              ctx.out / "frames", path)
+    return [path]
+
+
 @dataclass(frozen=True)
 class Step:
     name: str
@@ -90,6 +148,9 @@ class Step:
 STEPS = [
     Step("regis", "ReGIS stream (DEC VT125)", step_regis),
     Step("vs100", "XBM frames (DEC VS100)", step_vs100),
+    Step("render", "frames rendered headless in Blender", step_render),
+    Step("mp4", "MP4 through Blender's FFmpeg", step_mp4),
+    Step("sheet", "contact sheet like Figure 3-1", step_sheet),
 ]
 
 

@@ -5,7 +5,10 @@ before Blender evaluates it (so renders see the scripts' state).
 ``load_post`` forgets the sessions of the previous file and resumes the
 bindings saved in the new one, under the trust rules of SPEC §11: a program
 that runs because a file was opened is trusted only if Blender's Auto Run
-Python Scripts allows that file. Both are ``@persistent`` and are added once.
+Python Scripts allows that file; a resumed binding keeps its ``frame0``.
+``undo_post`` / ``redo_post`` make every session find its objects again
+(undo replaces Blender's data, so cached references must not be used).
+All are ``@persistent`` and are added once; none raises into Blender.
 """
 
 from __future__ import annotations
@@ -48,6 +51,22 @@ def autoexec_allowed(filepath):
     return True
 
 
+def _run_settings(scene, info):
+    """The scene's and preferences' run settings, with the binding's own
+    data search path first (trust is decided by the caller)."""
+    try:
+        from . import ui_state
+        kw = dict(ui_state.run_settings(scene))
+    except Exception:  # noqa: BLE001 - settings not registered: the defaults
+        kw = {}
+    options = dict(kw.get("options") or {})
+    saved = [p for p in str(info.get("search_path") or "").split(os.pathsep) if p]
+    options["path"] = saved + [p for p in options.get("path") or () if p not in saved]
+    kw["options"] = options
+    kw.pop("trusted", None)
+    return kw
+
+
 def resume_bindings(trusted=None):
     """Re-run the programs saved in the open file's scenes."""
     if trusted is None:
@@ -60,11 +79,15 @@ def resume_bindings(trusted=None):
         for key, info in dict(data).items():
             info = dict(info)
             text = bpy.data.texts.get(info.get("text", "")) if info.get("text") else None
+            frame0 = info.get("frame0")
+            frame0 = int(frame0) if isinstance(frame0, (int, float)) else None
+            kw = _run_settings(scene, info)
+            kw.update(trusted=trusted, frame0=frame0)
             try:
                 if text is not None:
-                    sess = S.run_text(text, scene, trusted=trusted)
+                    sess = S.run_text(text, scene, **kw)
                 elif info.get("path") and os.path.isfile(info["path"]):
-                    sess = S.run_file(info["path"], scene, trusted=trusted)
+                    sess = S.run_file(info["path"], scene, **kw)
                 else:
                     print(f"Script: cannot resume '{key}': its program is missing")
                     continue
@@ -78,15 +101,34 @@ def resume_bindings(trusted=None):
 @persistent
 def on_load_post(*_args):
     S.clear()
-    resume_bindings()
+    try:
+        resume_bindings()
+    except Exception as e:  # noqa: BLE001 - never raise into Blender
+        print(f"Script: cannot resume the programs of this file: {type(e).__name__}: {e}")
+
+
+@persistent
+def on_undo(*_args):
+    for sess in list(S.SESSIONS.values()):
+        try:
+            if sess.mirror is not None and sess.world is not None:
+                sess.mirror.refresh()
+                sess.mirror.sync(sess.world, full=True)
+                sess.mirror.prune()
+        except Exception as e:  # noqa: BLE001 - never raise into Blender
+            print(f"Script: cannot refresh '{sess.key}' after undo: {type(e).__name__}: {e}")
 
 
 def register():
     add_handler("frame_change_pre", on_frame_change)
     add_handler("load_post", on_load_post)
+    add_handler("undo_post", on_undo)
+    add_handler("redo_post", on_undo)
 
 
 def unregister():
     remove_handler("frame_change_pre", on_frame_change)
     remove_handler("load_post", on_load_post)
+    remove_handler("undo_post", on_undo)
+    remove_handler("redo_post", on_undo)
     S.clear()

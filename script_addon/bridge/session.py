@@ -11,6 +11,17 @@ gives. Output of cycles that already ran once is not printed again.
 
 A Script error while seeking is logged once and pauses the session; nothing
 is raised into Blender.
+
+Seeking with ``sync=False`` only changes the pure state (the World, globals,
+tracks, the event tree); Blender objects are written at the next synced seek,
+by a full sync. Baking evaluates a frame range that way, so a Script error
+during a bake leaves the scene as it was. Every cycle run is counted in
+:attr:`Session.cycles_run` (the cost of a seek is the cycles it runs).
+
+Running a program again (or resuming it when its .blend is opened) reuses its
+objects by Script name: the Mirror claims them at the start of the run, the
+run shows the current frame, and objects that no node claimed are removed.
+A binding keeps its ``frame0`` (the frame of cycle 0) when it is resumed.
 """
 
 from __future__ import annotations
@@ -20,8 +31,11 @@ import collections
 
 import bpy
 
-from ..errors import ScriptError
+from ..errors import ScriptError, ScriptSyntaxError
+from ..runtime import events as _events
 from ..runtime.interp import Runtime
+from . import camera as _camera
+from . import fcurve_tracks as _fcurve_tracks
 from .mirror import BlenderWorld, Mirror
 
 CHECKPOINT_EVERY = 20          # cycles between checkpoints
@@ -29,13 +43,23 @@ LOG_LINES = 2000
 PROP_SESSIONS = "script_sessions"
 
 SESSIONS: dict = {}            # program key -> Session
+_WATCHDOG = []
+
+
+def _watchdog():
+    """The runaway guard shared by the sessions (made on first use)."""
+    if not _WATCHDOG:
+        from ..runtime.watchdog import Watchdog
+        _WATCHDOG.append(Watchdog())
+    return _WATCHDOG[0]
 
 
 class Session:
     """One program bound to one scene."""
 
     def __init__(self, key, scene, source="", filename=None, text_name="", path="",
-                 trusted=True, options=None, budget=None):
+                 trusted=True, options=None, budget=None, frame0=None,
+                 checkpoint_every=None):
         self.key = key
         self.scene_name = scene.name
         self.source = source
@@ -52,7 +76,11 @@ class Session:
         self.error = None
         self.error_reported = False
         self.paused = False
-        self.frame0 = scene.frame_start
+        self._frame0 = frame0         # fixed frame of cycle 0 (a resumed binding)
+        self.frame0 = scene.frame_start if frame0 is None else int(frame0)
+        self.checkpoint_every = max(1, int(checkpoint_every or CHECKPOINT_EVERY))
+        self.cycles_run = 0           # every cycle ever run (the cost of seeks)
+        self._needs_full = False      # pure state changed without a sync
         self.done = 0                 # cycles run in the current state
         self.high = 0                 # most cycles ever run (output beyond it is new)
         self.checkpoints = {}         # cycles done -> Runtime snapshot
@@ -79,12 +107,21 @@ class Session:
         kw = {} if self.budget is None else {"budget": self.budget}
         rt = Runtime(out=self._write, err=self._write_err, options=self.options,
                      trusted=self.trusted, **kw)
-        self.world = BlenderWorld(find_data=rt.find_data, scene=self.scene)
+        # one runaway guard (and its thread) for every session: they all run
+        # in Blender's main thread, one at a time
+        rt.watchdog = _watchdog()
+        self.world = BlenderWorld(find_data=rt.find_data, scene=self.scene, key=self.key)
         rt.world = self.world
+        # the hot path: setobj straight into this world (same behaviour)
+        rt.G["b_setobj"] = self.world.setobj_builtin()
         rt.play_hook = self._bind
+        _fcurve_tracks.attach(self, rt)   # track globals are F-curves
+        rt.options["mute_display"] = lambda: self._muted  # re-run cycles draw nothing
+        import os
         if self.path:
-            import os
             rt.current_dir = os.path.dirname(os.path.abspath(self.path))
+        elif bpy.data.filepath:       # a Text kept in a saved .blend: the file's folder
+            rt.current_dir = os.path.dirname(bpy.path.abspath(bpy.data.filepath))
         return rt
 
     def _write(self, text):
@@ -101,30 +138,47 @@ class Session:
 
     def _bind(self, root):
         self.rt.roots.append(root)
-
-    def run(self):
-        """Compile and run the program's top level; bind its plays. True if OK."""
         scene = self.scene
-        if self.mirror is None:
+        if scene is not None and not scene.render.use_lock_interface:
+            # the frame handler changes data while rendering: lock the UI
+            scene.render.use_lock_interface = True
+
+    def run(self, frame=None):
+        """Compile and run the program's top level, bind its plays and show
+        ``frame`` (default: the scene's current frame). True if the top level
+        ran without error (an error in a cycle pauses the session)."""
+        scene = self.scene
+        if self.mirror is None or self.mirror.scene_name != self.scene_name:
             self.mirror = Mirror(self.key, scene)
+        else:
+            self.mirror.begin()
         self.rt = self._make_runtime()
         self.error = None
         self.error_reported = False
         self.paused = False
-        self.frame0 = scene.frame_start
+        self.frame0 = scene.frame_start if self._frame0 is None else int(self._frame0)
         self.done = self.high = 0
         self.checkpoints.clear()
         self._keys = []
+        self._needs_full = False
         try:
             self._load_user_builtins()
             self.rt.run_source(self.source, self.filename)
+        except ScriptSyntaxError as e:
+            self._fail(e)            # nothing ran: the objects stay as they are
+            return False
         except ScriptError as e:
             self._fail(e)
             self.mirror.sync(self.world, full=True)
+            _camera.sync_camera(self)
             return False
         self._checkpoint()
-        self.mirror.sync(self.world, full=True)
         self._save_binding()
+        self.seek(scene.frame_current if frame is None else frame, sync=False)
+        self.mirror.sync(self.world, full=True)
+        self._needs_full = False
+        self.mirror.prune()
+        _camera.sync_camera(self)
         return True
 
     def _load_user_builtins(self):
@@ -137,6 +191,8 @@ class Session:
             p = os.path.join(d, USER_BUILTINS)
             if os.path.isfile(p):
                 self.rt.load_builtins_file(p)
+        for p in self.options.get("builtins") or ():   # --builtins FILE.py
+            self.rt.load_builtins_file(p)
 
     def _fail(self, e):
         self.error = e
@@ -156,9 +212,14 @@ class Session:
         return max(0, int(frame) - self.frame0 + 1)
 
     def seek(self, frame, sync=True):
-        """Make the state that of ``frame``; returns False on a Script error."""
+        """Make the state that of ``frame``; returns False on a Script error.
+
+        Backward, it restores the nearest checkpoint at or before ``frame``
+        and runs forward from there. With ``sync=False`` Blender is not
+        touched (the next synced seek writes everything)."""
         if self.rt is None or self.paused:
             return False
+        _fcurve_tracks.before_seek(self)   # take in Graph Editor edits first
         target = self.cycles_for(frame)
         restored = False
         if target < self.done:
@@ -167,25 +228,43 @@ class Session:
             self.rt.restore(self.checkpoints[k])
             self.done = k
             restored = True
+        ok = True
         try:
-            while self.done < target:
-                self._muted = self.done < self.high
-                for root in list(self.rt.roots):
-                    if not root.dead:
-                        self.rt.cycle(root)
-                self.done += 1
-                if self.done > self.high:
-                    self.high = self.done
-                if self.done % CHECKPOINT_EVERY == 0:
-                    self._checkpoint()
+            if self.done < target:
+                restored = restored or not sync
+                self.rt.call_guarded(self._cycles, target)
         except ScriptError as e:
             self._fail(e)
-            return False
+            ok = False
         finally:
             self._muted = False
             if sync:
-                self.mirror.sync(self.world, full=restored)
-        return True
+                self.mirror.sync(self.world, full=restored or self._needs_full)
+                self._needs_full = False
+                _camera.sync_camera(self)
+            elif restored:
+                self._needs_full = True
+        return ok
+
+    def _cycles(self, target):
+        """Run cycles until ``target`` are done (under one runaway guard call;
+        the time budget restarts for every root's activation cycle)."""
+        rt = self.rt
+        arm, budget = rt.watchdog.arm, rt.budget
+        activate = _events.activate
+        every = self.checkpoint_every
+        while self.done < target:
+            self._muted = self.done < self.high
+            for root in list(rt.roots):
+                if not root.dead:
+                    arm(budget)
+                    activate(root)
+            self.done += 1
+            self.cycles_run += 1
+            if self.done > self.high:
+                self.high = self.done
+            if self.done % every == 0:
+                self._checkpoint()
 
     def invalidate(self, after=0):
         """Forget checkpoints past ``after`` cycles (tracks or program edited)."""
@@ -208,6 +287,7 @@ class Session:
 
     def reset(self):
         """Remove what the program created and give back the user's objects."""
+        _camera.release_camera(self)
         if self.mirror is not None:
             self.mirror.release(self.world, remove=True)
         self.detach()
@@ -230,8 +310,10 @@ class Session:
         if scene is None:
             return
         data = dict(scene.get(PROP_SESSIONS, {}))
+        import os
         data[self.key] = {"text": self.text_name, "path": self.path,
-                          "frame0": self.frame0, "bound": int(self.bound)}
+                          "frame0": self.frame0, "bound": int(self.bound),
+                          "search_path": os.pathsep.join(self.options.get("path") or ())}
         scene[PROP_SESSIONS] = data
 
     def _forget_binding(self):
@@ -244,26 +326,30 @@ class Session:
 
 
 # ----------------------------------------------------------------- helpers
-def run_text(text, scene=None, trusted=True, options=None, budget=None):
-    """Run a Blender Text data-block as a program; replaces its previous run."""
+def run_text(text, scene=None, trusted=True, options=None, budget=None, frame0=None):
+    """Run a Blender Text data-block as a program; replaces its previous run.
+
+    ``frame0`` fixes the frame of cycle 0 (a resumed binding keeps its own);
+    by default it is the scene's ``frame_start``."""
     scene = scene or bpy.context.scene
     key = text.name
     old = SESSIONS.get(key)
     source = text.as_string()
     path = bpy.path.abspath(text.filepath) if text.filepath else ""
     session = Session(key, scene, source, filename=text.name, text_name=text.name,
-                      path=path, trusted=trusted, options=options, budget=budget)
+                      path=path, trusted=trusted, options=options, budget=budget,
+                      frame0=frame0)
     if old is not None:
         session.mirror = old.mirror
         old.detach()
     SESSIONS[key] = session
     session.run()
-    session.seek(scene.frame_current)
     return session
 
 
-def run_file(path, scene=None, trusted=True, options=None, budget=None):
-    """Run a ``.s`` file as a program bound to ``scene``."""
+def run_file(path, scene=None, trusted=True, options=None, budget=None, frame0=None):
+    """Run a ``.s`` file as a program bound to ``scene`` (``frame0`` as for
+    :func:`run_text`)."""
     import os
     scene = scene or bpy.context.scene
     path = os.path.abspath(path)
@@ -272,13 +358,12 @@ def run_file(path, scene=None, trusted=True, options=None, budget=None):
     key = os.path.basename(path)
     old = SESSIONS.get(key)
     session = Session(key, scene, source, filename=path, path=path, trusted=trusted,
-                      options=options, budget=budget)
+                      options=options, budget=budget, frame0=frame0)
     if old is not None:
         session.mirror = old.mirror
         old.detach()
     SESSIONS[key] = session
     session.run()
-    session.seek(scene.frame_current)
     return session
 
 

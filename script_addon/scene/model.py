@@ -42,6 +42,8 @@ PARAMS = {
     "color": ("color", None, 3),
 }
 PARAM_NAMES = " ".join(PARAMS)
+#: the transform parameters, which setobj sets on a fast path
+_TRANSFORM = {k: v for k, v in PARAMS.items() if v[0] in ("loc", "rot", "scale")}
 EVENT_LIMIT = 10000  # beyond this many undrained events, keep one "reset"
 
 
@@ -472,7 +474,31 @@ class World:
 
     def setobj(self, name, param, *values):
         """Set a parameter of an object (see :data:`PARAMS`)."""
-        node = self.lookup(name)
+        i = self._names.get(name)
+        self.set_node(self._nodes[i] if i is not None else self.lookup(name), param, values)
+
+    def set_node(self, node, param, values):
+        """:meth:`setobj` of ``node`` itself; ``values`` is a tuple."""
+        spec = _TRANSFORM.get(param)
+        if spec is not None and len(values) == spec[2]:
+            # the hot path: a transform given finite floats (x - x is 0.0 for
+            # every finite float, NaN for infinities and NaN)
+            attr, index, count = spec
+            if count == 3:
+                x, y, z = values
+                if (x.__class__ is float and y.__class__ is float and z.__class__ is float
+                        and (x - x) + (y - y) + (z - z) == 0.0):
+                    setattr(node, attr, values)
+                    self.dirty.add(node.id)
+                    return
+            else:
+                v = values[0]
+                if v.__class__ is float and v - v == 0.0:
+                    a, b, c = getattr(node, attr)
+                    setattr(node, attr, (v, b, c) if index == 0 else
+                            (a, v, c) if index == 1 else (a, b, v))
+                    self.dirty.add(node.id)
+                    return
         spec = PARAMS.get(param)
         if spec is None:
             raise ScriptRuntimeError(f"unknown object parameter '{param}' "

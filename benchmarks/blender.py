@@ -1,0 +1,200 @@
+"""Benchmark of Script inside Blender: run ``python benchmarks/blender.py`` from the repo root.
+
+(a) Playing: 1,000 objects, each driven by its own script instance setting
+    ``pxyz`` and ``rz`` every frame, against a hand-written Python
+    ``frame_change_pre`` handler setting the same properties on the same
+    objects (both timed through ``scene.frame_set``, so both include Blender's
+    own evaluation of the frame). Target: at most 1.5x the handler's time.
+(b) Baking 200 objects x 500 frames with ``bridge.bake`` against a naive
+    loop (``frame_set`` then ``keyframe_insert`` of location and rotation for
+    every object at every frame). Target: at least 20x faster.
+(c) The cost of a backward seek of 10 and of 400 frames (checkpoints every
+    20 cycles: a backward seek restores the nearest checkpoint and runs
+    forward from it), in time and in cycles run.
+
+Times are the best of a few repeats (time.perf_counter). Needs the ``bpy``
+module (the PyPI package) in the Python that runs it.
+"""
+
+import math
+import os
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, ROOT)
+
+import bpy  # noqa: E402
+
+from script_addon import bridge  # noqa: E402
+from script_addon.bridge import bake as B  # noqa: E402
+from script_addon.bridge import session as S  # noqa: E402
+
+DATA = os.path.join(ROOT, "samples", "data")
+PLAY_OBJECTS = 1000
+PLAY_FRAMES = 100
+BAKE_OBJECTS = 200
+BAKE_FRAMES = 500
+REPEATS = 3
+
+
+def best(fn, repeats=REPEATS):
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+def program(n):
+    """n copies of the cube, each driven by its own instance of ``drive``."""
+    lines = [f'ldobj("{os.path.join(DATA, "cube")}");']
+    lines += [f'cpyobj("cube", "c{i}");' for i in range(n)]
+    lines.append('setobj("cube", "visible", 0);')
+    lines.append("""
+script drive(string name; real k;)
+{
+    setobj(name, "pxyz", k * 0.01 + sin(t * 0.05 + k), cos(t * 0.05 + k), k * 0.001);
+    setobj(name, "rz", t * 0.02 + k);
+}
+""")
+    lines += [f'play drive("c{i}", {i});' for i in range(n)]
+    return "\n".join(lines)
+
+
+def fresh():
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    return bpy.context.scene
+
+
+def run_program(scene, n, name="bench.s"):
+    text = bpy.data.texts.new(name)
+    text.from_string(program(n))
+    sess = S.run_text(text, scene)
+    if sess.error is not None:
+        raise SystemExit(sess.error.format())
+    return sess
+
+
+def frames_time(scene, frames):
+    """(first play, best replay) time per frame of frames 2..frames+1."""
+    def play():
+        scene.frame_set(1)
+        for f in range(2, frames + 2):
+            scene.frame_set(f)
+    t0 = time.perf_counter()
+    play()                      # the first play also takes the checkpoints
+    first = (time.perf_counter() - t0) / frames
+    return first, best(play) / frames
+
+
+# --------------------------------------------------------------------- (a)
+def bench_play():
+    scene = fresh()
+    sess = run_program(scene, PLAY_OBJECTS)
+    script = frames_time(scene, PLAY_FRAMES)
+    # the same objects, driven by a hand-written handler
+    objects = [o for o in sess.mirror.objects.values() if o.name != "cube"]
+    sess.detach()
+    ks = [float(o.name[1:]) for o in objects]
+    pairs = list(zip(objects, ks))
+    sin, cos = math.sin, math.cos
+
+    def handler(scene, depsgraph=None):
+        t = float(scene.frame_current - 1)
+        for obj, k in pairs:
+            obj.location = (k * 0.01 + sin(t * 0.05 + k), cos(t * 0.05 + k), k * 0.001)
+            obj.rotation_euler[2] = t * 0.02 + k
+
+    bpy.app.handlers.frame_change_pre.append(handler)
+    try:
+        python = frames_time(scene, PLAY_FRAMES)
+    finally:
+        bpy.app.handlers.frame_change_pre.remove(handler)
+    return script, python
+
+
+# --------------------------------------------------------------------- (b)
+def bench_bake():
+    scene = fresh()
+    scene.frame_start, scene.frame_end = 1, BAKE_FRAMES
+    sess = run_program(scene, BAKE_OBJECTS)
+    t0 = time.perf_counter()
+    result = B.bake_session(sess)
+    ours = time.perf_counter() - t0
+    keyed = sum(len(p) for p in result.keyed.values())
+
+    scene = fresh()
+    scene.frame_start, scene.frame_end = 1, BAKE_FRAMES
+    sess = run_program(scene, BAKE_OBJECTS, "naive.s")
+    objects = list(sess.mirror.objects.values())
+    t0 = time.perf_counter()
+    for f in range(1, BAKE_FRAMES + 1):
+        scene.frame_set(f)
+        for obj in objects:
+            obj.keyframe_insert("location", frame=f)
+            obj.keyframe_insert("rotation_euler", frame=f)
+    naive = time.perf_counter() - t0
+    return ours, naive, keyed
+
+
+# --------------------------------------------------------------------- (c)
+def bench_seek():
+    scene = fresh()
+    scene.frame_end = 1000
+    sess = run_program(scene, 100, "seek.s")
+    scene.frame_set(1)
+    for f in range(2, 602):
+        scene.frame_set(f)          # play forward once: checkpoints every 20 cycles
+    out = {}
+    for back in (10, 400):
+        start = 599                 # 599 cycles done: 19 past the checkpoint at 580
+        costs = []
+        cycles = 0
+        for _ in range(REPEATS):
+            scene.frame_set(start)
+            c0 = sess.cycles_run
+            t0 = time.perf_counter()
+            scene.frame_set(start - back)
+            costs.append(time.perf_counter() - t0)
+            cycles = sess.cycles_run - c0
+        out[back] = (min(costs), cycles)
+    forward = best(lambda: (scene.frame_set(100), scene.frame_set(101)))
+    return out, forward
+
+
+def main():
+    bridge.register()
+    try:
+        (first, script), (_, python) = bench_play()
+        print(f"(a) play, {PLAY_OBJECTS} objects, each driven by its own script instance:")
+        print(f"    Script session      {script * 1e3:8.2f} ms/frame   (first play, taking "
+              f"checkpoints: {first * 1e3:.2f} ms/frame)")
+        print(f"    Python handler      {python * 1e3:8.2f} ms/frame")
+        print(f"    ratio               {script / python:8.2f}x   (target <= 1.5x; first "
+              f"play {first / python:.2f}x)")
+
+        ours, naive, keyed = bench_bake()
+        print(f"(b) bake, {BAKE_OBJECTS} objects x {BAKE_FRAMES} frames "
+              f"({keyed} keyed properties):")
+        print(f"    bridge.bake         {ours:8.2f} s")
+        print(f"    keyframe_insert     {naive:8.2f} s")
+        print(f"    speed-up            {naive / ours:8.1f}x   (target >= 20x)")
+
+        seeks, step = bench_seek()
+        print(f"(c) backward seek, 100 objects, checkpoints every {S.CHECKPOINT_EVERY} cycles:")
+        for back, (cost, cycles) in seeks.items():
+            print(f"    {back:3d} frames back      {cost * 1e3:8.2f} ms   ({cycles} cycles run)")
+        print(f"    one frame forward   {step / 2 * 1e3:8.2f} ms")
+        ratio = seeks[400][0] / seeks[10][0]
+        print(f"    400-back / 10-back  {ratio:8.2f}x   (both restore a checkpoint, "
+              f"then run forward to the frame)")
+    finally:
+        bridge.unregister()
+
+
+if __name__ == "__main__":
+    with tempfile.TemporaryDirectory():
+        main()

@@ -1,0 +1,138 @@
+"""Saving and reopening a .blend (issue 4, point 6), under the real bpy.
+
+The program text (a Text data-block), the timeline binding
+(scene["script_sessions"], with its frame0), the objects and the tracks come
+back and the binding resumes, trusted only when Auto Run Python Scripts
+allows the file (untrusted: sh() does nothing and returns -1).
+"""
+
+from __future__ import annotations
+
+import re
+
+import bpy
+
+from script_addon.bridge import session as S
+from script_addon.bridge.mirror import PROP_NAME
+from test_bridge_util import DATA, run_program, scene_dump, script_state
+
+PROGRAM = """
+track trk;
+real seen;
+tkinsert(trk, 0, 0);
+tkinsert(trk, 10, 5);
+ldobj("ball");
+script s()
+{
+    setobj("ball", "px", linear(trk, t));
+    on (t == 6) tkinsert(trk, 20, 25);
+    seen = t;
+}
+play s();
+"""
+
+
+def _open(path):
+    bpy.ops.wm.open_mainfile(filepath=str(path))
+    return bpy.context.scene
+
+
+def test_save_and_reopen_resumes_the_binding(addon, tmp_path):
+    scene = bpy.context.scene
+    scene.frame_start = scene.frame_current = 3
+    sess = run_program(PROGRAM)
+    assert sess.frame0 == 3
+    scene.frame_start = 1                      # the binding keeps its frame0
+    scene.frame_set(12)                        # t == 9 ran; the track got a mark at t == 6
+    state = script_state(sess)
+    assert bpy.data.objects["ball"].location.x == 4.5
+    binding = dict(scene[S.PROP_SESSIONS])["prog.s"]
+    assert binding["text"] == "prog.s" and binding["frame0"] == 3
+    dump = scene_dump()
+    path = tmp_path / "saved.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(path))
+
+    bpy.ops.wm.read_homefile(use_empty=True)   # something else in between
+    assert S.SESSIONS == {} and bpy.data.objects.get("ball") is None
+
+    scene = _open(path)
+    (resumed,) = S.sessions_of(scene)
+    assert resumed.key == "prog.s" and resumed.frame0 == 3 and resumed.bound
+    assert bpy.data.texts["prog.s"].as_string() == PROGRAM
+    assert script_state(resumed) == state      # objects, globals, tracks, instances
+    assert [m for m in resumed.rt.globals["trk"].marks()] == \
+        [(0.0, (0.0,)), (10.0, (5.0,)), (20.0, (25.0,))]
+    assert scene_dump() == dump                # the same objects, nothing duplicated
+    assert not any(re.search(r"\.\d{3}$", o.name) for o in bpy.data.objects)
+    ball = bpy.data.objects["ball"]
+    assert ball[PROP_NAME] == "ball" and resumed.mirror.objects[
+        resumed.world.get("ball").id] == ball
+    scene.frame_set(13)                        # t == 10: linear(trk, 10) == 5
+    assert ball.location.x == 5.0
+    scene.frame_set(18)                        # between the marks 10 and 20
+    assert ball.location.x == 5.0 + 20.0 * 5 / 10
+    assert resumed.rt.globals["seen"] == 15.0
+
+
+def test_a_file_program_resumes_from_its_path(addon, tmp_path):
+    prog = tmp_path / "mover.s"
+    prog.write_text('ldobj("ball");\nscript s() { setobj("ball", "pz", t); }\nplay s();\n')
+    scene = bpy.context.scene
+    sess = S.run_file(str(prog), scene, options={"path": [str(DATA)]})
+    assert sess.error is None, sess.error
+    scene.frame_set(5)
+    path = tmp_path / "file.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(path))
+    scene = _open(path)
+    (resumed,) = S.sessions_of(scene)
+    assert resumed.path == str(prog) and resumed.error is None
+    assert resumed.options["path"][0] == str(DATA)   # the binding's data search path
+    assert bpy.data.objects["ball"].location.z == 4.0
+    scene.frame_set(9)
+    assert bpy.data.objects["ball"].location.z == 8.0
+    assert len([o for o in bpy.data.objects if o.name.startswith("ball")]) == 2
+
+
+def _trust_case(tmp_path, auto_run):
+    marker = tmp_path / f"ran-{auto_run}"
+    src = f'real r;\nr = sh("touch {marker}");\nscript s() {{ }}\nplay s();\n'
+    sess = run_program(src, name="trust.s")       # run from the UI: trusted
+    assert sess.trusted and sess.rt.globals["r"] == 0.0 and marker.exists()
+    marker.unlink()
+    path = tmp_path / f"trust-{auto_run}.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(path))
+    prefs = bpy.context.preferences.filepaths
+    old = prefs.use_scripts_auto_execute
+    prefs.use_scripts_auto_execute = auto_run
+    try:
+        scene = _open(path)
+    finally:
+        prefs.use_scripts_auto_execute = old
+    (resumed,) = S.sessions_of(scene)
+    return resumed, marker
+
+
+def test_reopened_untrusted_when_auto_run_is_off(addon, tmp_path):
+    resumed, marker = _trust_case(tmp_path, False)
+    assert not resumed.trusted
+    assert resumed.rt.globals["r"] == -1.0 and not marker.exists()
+    assert any("sh" in line and "untrusted" in line for line in resumed.log), list(resumed.log)
+
+
+def test_reopened_trusted_when_auto_run_is_on(addon, tmp_path):
+    resumed, marker = _trust_case(tmp_path, True)
+    assert resumed.trusted
+    assert resumed.rt.globals["r"] == 0.0 and marker.exists()
+
+
+def test_a_missing_program_does_not_break_loading(addon, tmp_path, capsys):
+    sess = run_program(PROGRAM, name="gone.s")
+    bpy.context.scene.frame_set(4)
+    bpy.data.texts.remove(bpy.data.texts["gone.s"])
+    path = tmp_path / "gone.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(path))
+    scene = _open(path)                           # must not raise
+    assert S.sessions_of(scene) == []
+    assert "cannot resume 'gone.s'" in capsys.readouterr().out
+    assert bpy.data.objects["ball"].location.x == 1.5    # the objects stay as saved
+    del sess
