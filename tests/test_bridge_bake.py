@@ -114,9 +114,12 @@ def test_bake_keys_what_the_scripts_set(addon):
     assert curve(ball, "hide_viewport").keyframe_points[2].co[1] == 1
     link1 = bpy.data.objects["link1"]
     assert curve(link1, "color", 0).evaluate(11) == pytest.approx(0.5, abs=1e-6)
-    # the slotted action API of Blender 5 (compat.py), marked as the bake's
+    # through compat.py: a slot on Blender 4.4+/5.x, action.fcurves on 4.2 LTS
     action = arm.animation_data.action
-    assert compat.SLOTTED and arm.animation_data.action_slot is not None
+    if compat.SLOTTED:
+        assert arm.animation_data.action_slot is not None
+    else:
+        assert {fc.data_path for fc in action.fcurves} == {"location"}
     assert action[PROP_BAKED] == sess.key
     assert {fc.data_path for fc in compat.all_fcurves(action)} == {"location"}
     # detached: no session drives the scene any more, and the binding is gone

@@ -122,11 +122,14 @@ def test_the_worked_example_to_1e6_of_its_range(scene):
 
 
 def test_the_fcurves_go_through_the_one_action_api_layer(scene):
-    # compat is the only code that touches Action internals: here, 5.x slots
-    assert compat.SLOTTED
+    # compat is the only code that touches Action internals: 5.x slots, or
+    # 4.2 LTS's action.fcurves (tools/test.sh runs this file under both)
     track = track_on(scene, [(0, (1, 0)), (5, (2, 0))])
     action = scene.animation_data.action
-    assert scene.animation_data.action_slot is not None
+    if compat.SLOTTED:
+        assert scene.animation_data.action_slot is not None
+    else:
+        assert {fc.data_path for fc in action.fcurves} >= {track.path}
     paths = {(fc.data_path, fc.array_index) for fc in compat.all_fcurves(action)}
     assert {(track.path, 0), (track.path, 1)} <= paths
     assert compat.find_fcurve(scene, track.path, 1) == track.curve(1)
