@@ -21,6 +21,7 @@ Generated shapes:
 from __future__ import annotations
 
 import ast
+import sys
 from dataclasses import dataclass, field
 
 from ..errors import ScriptSyntaxError
@@ -28,6 +29,11 @@ from . import nodes as N
 from .symbols import CONSTANTS, DEFAULTS, TYPES, ProcSym, Symbols, value_type
 
 MAX_DEPTH = 300          # nesting of expressions and statements
+MAX_LOOPS = 20           # nested loops in one procedure (CPython's block limit)
+CHAIN_CHUNK = 100        # left-associative chains longer than this are split
+COMPILE_STACK = 20000    # Python frames allowed for compiling one unit
+_LEFT_ARITH = ("+", "-", "*", "/", "%")
+_LOGIC = ("&&", "||")
 ARITH = {"+": ast.Add, "-": ast.Sub, "*": ast.Mult, "/": ast.Div}
 RELOPS = {"<": ast.Lt, "<=": ast.LtE, ">": ast.Gt, ">=": ast.GtE,
           "==": ast.Eq, "!=": ast.NotEq}
@@ -107,16 +113,25 @@ class Compiler:
         self.lines = source_lines
         self.unit = Unit(None, filename)
         self.depth = 0
+        self.chains = 0
         sym = self.symbols
         # work on a copy so that a unit with an error declares nothing
         self.symbols = work = sym.copy()
+        # MAX_DEPTH bounds the nesting; this lets both this compiler and
+        # Python's compile() reach it whatever the caller's stack depth
+        old_limit = sys.getrecursionlimit()
+        sys.setrecursionlimit(max(old_limit, _stack_depth() + COMPILE_STACK))
         try:
             module = self._unit(items)
             code = compile(module, filename, "exec", dont_inherit=True, optimize=0)
         except RecursionError:
             raise self.error(items[0] if items else N.Empty(1, 1),
                              "program nested too deeply") from None
+        except SyntaxError as e:   # a CPython limit the checks above did not catch
+            raise self.error(N.Empty(e.lineno or 1, e.offset or 1),
+                             f"program too complex ({e.msg})") from None
         finally:
+            sys.setrecursionlimit(old_limit)
             self.symbols = sym
         sym.globals.update(work.globals)
         sym.procs.update(work.procs)
@@ -386,6 +401,7 @@ class Compiler:
             orelse = self._stmt(s.orelse, scope) if s.orelse is not None else []
             return [_loc(ast.If(test=test, body=body, orelse=orelse), s.cond)]
         if t is N.While:
+            self._check_loops(s, scope)
             test = self._test(s.cond, scope)
             scope.loops.append([])
             try:
@@ -394,6 +410,7 @@ class Compiler:
                 scope.loops.pop()
             return [_loc(ast.While(test=test, body=body, orelse=[]), s)]
         if t is N.For:
+            self._check_loops(s, scope)
             out = []
             if s.init is not None:
                 out.extend(self._stmt(N.ExprStmt(s.init.line, s.init.col, s.init), scope))
@@ -475,6 +492,11 @@ class Compiler:
         if t is N.ProcDef:
             raise self.error(s, f"a {s.kind} cannot be defined inside another")
         raise self.error(s, f"unsupported statement {t.__name__}")  # pragma: no cover
+
+    def _check_loops(self, s, scope):
+        if len(scope.loops) >= MAX_LOOPS:
+            raise self.error(s, f"loops nested too deeply (at most {MAX_LOOPS} loops "
+                                "inside one another)")
 
     def _script_args(self, s, scope):
         word = "play" if type(s) is N.Play else "start"
@@ -605,7 +627,8 @@ class Compiler:
             if e.op == "-":
                 operand = self._numeric(e.operand, scope, "-")
                 return _loc(ast.UnaryOp(op=ast.USub(), operand=operand), e), "real"
-            return _loc(_bool_to_real(ast.UnaryOp(op=ast.Not(), operand=self._test(e.operand, scope))), e), "real"
+            return _loc(_bool_to_real(ast.UnaryOp(op=ast.Not(), operand=self._test(
+                e.operand, scope, "!"))), e), "real"
         if t is N.Call:
             return self._callexpr(e, scope)
         if t is N.Assign:
@@ -632,6 +655,10 @@ class Compiler:
             return value
         if t == "any":
             return _call("_S_num", [value], e)
+        if op == "condition":
+            raise self.error(e, f"a condition needs a number, not {TYPE_WORDS[t]}")
+        if op == "!":
+            raise self.error(e, f"'!' needs a number, not {TYPE_WORDS[t]}")
         raise self.error(e, f"'{op}' needs numbers, not {TYPE_WORDS[t]}")
 
     def _arith(self, op, left, right, n):
@@ -640,9 +667,47 @@ class Compiler:
         fn = "_S_fmod" if op == "%" else "_S_pow"
         return _call(fn, [left, right], n)
 
+    def _chain(self, e, ops, first, operand, combine):
+        """Fold the left-associative chain of ``ops`` at ``e`` without recursion.
+
+        ``a + b + c ...`` is a left-deep tree; it is compiled iteratively, and
+        a chain longer than CHAIN_CHUNK becomes ``(_c := ..., _c := _c ..., ...)[-1]``
+        so the Python expression stays shallow (operands still run left to right).
+        """
+        spine = []
+        x = e
+        while type(x) is N.BinOp and x.op in ops:
+            spine.append(x)
+            x = x.left
+        spine.reverse()
+        acc = first(x, spine[0].op)
+        if len(spine) <= CHAIN_CHUNK:
+            for n in spine:
+                acc = combine(n, acc, operand(n.right, n.op))
+            return acc
+        name = f"_S_c{self.chains}"
+        self.chains += 1
+        elts = []
+        for i in range(0, len(spine), CHAIN_CHUNK):
+            for n in spine[i:i + CHAIN_CHUNK]:
+                acc = combine(n, acc, operand(n.right, n.op))
+            elts.append(_loc(ast.NamedExpr(target=_name(name, ast.Store()), value=acc),
+                             spine[i]))
+            acc = _name(name)
+        return _loc(ast.Subscript(value=ast.Tuple(elts=elts, ctx=ast.Load()),
+                                  slice=_const(-1), ctx=ast.Load()), e)
+
     def _binop(self, e, scope):
         op = e.op
-        if op in ARITH or op in ("%", "^"):
+        if op in _LEFT_ARITH:
+            left = e.left
+            if left.__class__ is not N.BinOp or left.op not in _LEFT_ARITH:  # no chain
+                return self._arith(op, self._numeric(left, scope, op),
+                                   self._numeric(e.right, scope, op), e), "real"
+            num = lambda x, o: self._numeric(x, scope, o)  # noqa: E731
+            return self._chain(e, _LEFT_ARITH, num, num,
+                               lambda n, a, b: self._arith(n.op, a, b, n)), "real"
+        if op == "^":
             left = self._numeric(e.left, scope, op)
             right = self._numeric(e.right, scope, op)
             return self._arith(op, left, right, e), "real"
@@ -667,7 +732,7 @@ class Compiler:
             cmp = RELOPS[op]()
         return _loc(ast.Compare(left=left, ops=[cmp], comparators=[right]), e)
 
-    def _test(self, e, scope):
+    def _test(self, e, scope, op="condition"):
         """A Python expression whose truth is the Script condition ``e``."""
         t = type(e)
         if t is N.BinOp and e.op in RELOPS:
@@ -675,22 +740,46 @@ class Compiler:
         if t is N.BinOp and e.op in ("&&", "||"):
             return self._btest(e, scope)
         if t is N.UnOp and e.op == "!":
-            return _loc(ast.UnaryOp(op=ast.Not(), operand=self._test(e.operand, scope)), e)
-        return self._numeric(e, scope, "condition")
+            return self._nested(e, self._not, e, scope)
+        return self._numeric(e, scope, op)
 
-    def _btest(self, e, scope):
+    def _nested(self, e, fn, *args):
+        """``fn(*args)`` one nesting level deeper (for paths that bypass _value)."""
+        self.depth += 1
+        if self.depth > MAX_DEPTH:
+            self.depth = 0
+            raise self.error(e, f"expression nested too deeply (more than {MAX_DEPTH} levels)")
+        try:
+            return fn(*args)
+        finally:
+            self.depth -= 1
+
+    def _logic(self, e, scope):
+        return _loc(ast.BinOp(left=self._btest(e.left, scope, e.op),
+                              op=ast.BitAnd() if e.op == "&&" else ast.BitOr(),
+                              right=self._btest(e.right, scope, e.op)), e)
+
+    def _not(self, e, scope):
+        return _loc(ast.UnaryOp(op=ast.Not(), operand=self._test(e.operand, scope, "!")), e)
+
+    def _btest(self, e, scope, op="condition"):
         """Like :meth:`_test` but always a real bool (operands of ``&&``/``||``)."""
         t = type(e)
-        if t is N.BinOp and e.op in ("&&", "||"):
-            op = ast.BitAnd() if e.op == "&&" else ast.BitOr()
+        if t is N.BinOp and e.op in _LOGIC:
             # both operands are always evaluated, as the thesis says
-            return _loc(ast.BinOp(left=self._btest(e.left, scope), op=op,
-                                  right=self._btest(e.right, scope)), e)
+            left = e.left
+            if left.__class__ is not N.BinOp or left.op not in _LOGIC:  # no chain
+                return self._nested(e, self._logic, e, scope)
+            test = lambda x, o: self._btest(x, scope, o)  # noqa: E731
+            return self._nested(e, self._chain, e, _LOGIC, test, test,
+                                lambda n, a, b: _loc(ast.BinOp(
+                                    left=a, op=ast.BitAnd() if n.op == "&&" else ast.BitOr(),
+                                    right=b), n))
         if t is N.BinOp and e.op in RELOPS:
             return self._compare(e, scope)
         if t is N.UnOp and e.op == "!":
-            return _loc(ast.UnaryOp(op=ast.Not(), operand=self._test(e.operand, scope)), e)
-        value = self._numeric(e, scope, "&&" if False else "condition")
+            return self._nested(e, self._not, e, scope)
+        value = self._numeric(e, scope, op)
         return _loc(ast.Compare(left=value, ops=[ast.NotEq()], comparators=[_const(0.0)]), e)
 
     def _callexpr(self, e, scope):
@@ -727,6 +816,15 @@ class Compiler:
 
 def _at(n, col):
     return N.Empty(n.line, col)
+
+
+def _stack_depth():
+    f = sys._getframe(1)
+    n = 0
+    while f is not None:
+        n += 1
+        f = f.f_back
+    return n
 
 
 def _noargs():

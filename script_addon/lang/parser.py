@@ -18,7 +18,7 @@ from ..errors import ScriptSyntaxError, line_of
 from . import nodes as N
 
 GRAMMAR_FILE = os.path.join(os.path.dirname(__file__), "script.lark")
-MAX_SOURCE = 4 * 1024 * 1024   # characters in one program unit
+MAX_SOURCE = 1024 * 1024       # characters in one program unit (compiling costs memory)
 _ESCAPES = {"n": "\n", "t": "\t", '"': '"', "\\": "\\", "r": "\r", "0": "\0",
             "a": "\a", "b": "\b", "f": "\f", "v": "\v", "'": "'"}
 
@@ -87,8 +87,8 @@ class _Builder(Transformer):
         return N.Empty(0, 0)
 
     def block(self, c):
-        line, col = self._pos(c[0]) if c else (0, 0)
-        return N.Block(line, col, c)
+        brace = c[0]                  # the "{" token: a block's position
+        return N.Block(brace.line, brace.column, c[1:])
 
     def if_stmt(self, c):
         return N.If(c[0].line, c[0].col, c[0], c[1], None)

@@ -10,6 +10,7 @@ interactive prompt and the Blender bridge each drive one.
 from __future__ import annotations
 
 import copy
+import gc
 import math
 import os
 import signal
@@ -97,6 +98,7 @@ class Runtime:
         self.interrupted = False
         self._interrupts = 0
         self._warned = set()
+        self._builtin_files = set()   # real paths of loaded user built-in modules
         self.symbols = Symbols()
         self.builtins = BUILTINS.copy()
         self.compiler = Compiler(self.symbols, self.builtins)
@@ -141,9 +143,13 @@ class Runtime:
             self.warn_once(("builtins", str(path)),
                            f"not loading Python built-ins from {path}: program is untrusted")
             return []
+        key = os.path.realpath(str(path))
+        if key in self._builtin_files:   # one module, named twice (several
+            return []                    # programs of one folder, SCRIPT_PATH)
         added = load_user_builtins(path)
         for b in added:
             self.add_builtin(b)
+        self._builtin_files.add(key)
         return [b.name for b in added]
 
     # ------------------------------------------------------------ services
@@ -240,9 +246,17 @@ class Runtime:
             self.sources[filename] = "\n".join(lines + text.split("\n"))
         else:
             self.sources[filename] = text
-        items = parse(text, filename, line_offset)
-        lines = self.sources[filename].split("\n")
-        return self.compiler.compile_unit(items, filename, lines)
+        # parsing and compiling create many objects and no garbage cycles: the
+        # cyclic collector would only slow them down (by a quarter on big units)
+        collect = gc.isenabled()
+        gc.disable()
+        try:
+            items = parse(text, filename, line_offset)
+            lines = self.sources[filename].split("\n")
+            return self.compiler.compile_unit(items, filename, lines)
+        finally:
+            if collect:
+                gc.enable()
 
     def run_source(self, text, filename="<input>", line_offset=0):
         """Compile and run one program unit; raises :class:`ScriptError`."""
@@ -288,7 +302,8 @@ class Runtime:
         """Run compiled code under the runaway guard; errors become ScriptErrors."""
         old_limit = sys.getrecursionlimit()
         depth = _depth()
-        sys.setrecursionlimit(max(old_limit, depth + self.recursion_limit + 200))
+        # the limit is relative to where Script code starts, so it holds as set
+        sys.setrecursionlimit(depth + self.recursion_limit + 200)
         self._rec_base = depth
         try:
             return fn(*args)
@@ -338,6 +353,11 @@ class Runtime:
                 hook = self.options.get("after_cycle")
                 if hook:
                     hook(self, root, count)
+        except KeyboardInterrupt:
+            # the second SIGINT ends the play (even inside a long cycle); as
+            # for any end of a play, the interpreter then reads on (SPEC §6)
+            if self._interrupts < 2:
+                raise
         finally:
             restore()
         return count

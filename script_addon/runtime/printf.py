@@ -1,9 +1,13 @@
 """C ``printf`` formatting for Script's ``print`` built-in.
 
-Supported conversions: ``%d %i %f %e %E %g %G %s %c %x %X %o %%`` with the
-flags ``-+ #0``, width and precision (``*`` is not supported). Parsed formats
-are cached, so a ``print`` in a loop does not parse its format again. As in C,
-arguments beyond those the format uses are ignored; too few is an error.
+Supported conversions: ``%d %i %u %f %F %e %E %g %G %s %c %x %X %o %%`` with
+the flags ``-+ #0``, width and precision (``*`` is not supported); C length
+modifiers (``l``, ``ll``, ``h``, ``L``...) are accepted and ignored, so ``%ld``
+and ``%lf`` work. Integer conversions truncate the number toward zero and follow
+C's rules for ``#``, signs and precision (Python's own ``%`` differs there).
+Parsed formats are cached, so a ``print`` in a loop does not parse its format
+again. As in C, arguments beyond those the format uses are ignored; too few is
+an error.
 """
 
 from __future__ import annotations
@@ -14,7 +18,9 @@ from functools import lru_cache
 
 from ..errors import ScriptRuntimeError
 
-_SPEC = re.compile(r"%([-+ #0]*)(\d+)?(?:\.(\d+))?([diouxXeEfFgGcs%])")
+_SPEC = re.compile(r"%([-+ #0]*)(\d+)?(?:\.(\d*))?(?:hh|h|ll|l|L|q|j|z|t)?"
+                   r"([diouxXeEfFgGcs%])")
+MAX_FIELD = 100000      # largest width or precision (a bigger one is surely a mistake)
 
 
 @lru_cache(maxsize=256)
@@ -23,18 +29,30 @@ def _parse(fmt):
     pos = 0
     for m in _SPEC.finditer(fmt):
         if m.start() > pos:
-            parts.append(fmt[pos:m.start()])
+            parts.append(_literal(fmt[pos:m.start()]))
         if m.group(4) == "%":
             parts.append("%")
         else:
-            parts.append((m.group(1), m.group(2), m.group(3), m.group(4)))
+            flags, width, prec, conv = m.groups()
+            if prec == "":
+                prec = "0"               # C: "%.f" means precision 0
+            for n in (width, prec):
+                if n is not None and int(n) > MAX_FIELD:
+                    raise ScriptRuntimeError(f"print: field width or precision {int(n)} is "
+                                             f"too large (at most {MAX_FIELD})")
+            parts.append((flags, width, prec, conv))
         pos = m.end()
     rest = fmt[pos:]
-    if "%" in rest:
-        raise ScriptRuntimeError(f"bad conversion in print format at {rest[rest.index('%'):]!r}")
     if rest:
-        parts.append(rest)
+        parts.append(_literal(rest))
     return tuple(parts)
+
+
+def _literal(text):
+    """Text between conversions; a '%' left in it starts no valid conversion."""
+    if "%" in text:
+        raise ScriptRuntimeError(f"bad conversion in print format at {text[text.index('%'):]!r}")
+    return text
 
 
 def _num(value, conv):
@@ -66,28 +84,69 @@ def format_c(fmt: str, args) -> str:
             raise ScriptRuntimeError(f"print: too few arguments for format {fmt!r}")
         value = args[i]
         i += 1
-        spec = "%" + flags + (width or "") + ("." + prec if prec is not None else "")
-        if conv in "di":
+        if conv in "diouxX":
             v = _int(value, conv)
-            out.append((spec + ("d" if isinstance(v, int) else "f")) % v)
-        elif conv in "ouxX":
-            v = _int(value, conv)
-            if isinstance(v, int) and v < 0:
-                v &= (1 << 32) - 1            # C's unsigned view of a negative int
-            out.append((spec + ("d" if conv == "u" else conv)) % v if isinstance(v, int)
-                       else "%f" % v)
+            if isinstance(v, int):
+                out.append(_format_int(v, flags, width, prec, conv))
+            else:                              # inf or nan, as %f prints them
+                out.append(_format_float(v, flags, width, None, "f"))
         elif conv in "eEfFgG":
-            out.append((spec + conv) % _num(value, conv))
+            out.append(_format_float(_num(value, conv), flags, width, prec, conv))
         elif conv == "c":
+            spec = "%" + flags + (width or "")
             if isinstance(value, str):
                 out.append((spec + "s") % value[:1])
             else:
                 code = int(_num(value, conv)) & 0x10FFFF
                 out.append((spec + "c") % chr(code))
         else:  # s
+            spec = "%" + flags + (width or "") + ("." + prec if prec is not None else "")
             if isinstance(value, float):
                 value = "%g" % value
             elif not isinstance(value, str):
                 value = str(value)
             out.append((spec + "s") % value)
     return "".join(out)
+
+
+_BASES = {"d": "%d", "i": "%d", "u": "%d", "o": "%o", "x": "%x", "X": "%X"}
+
+
+def _format_int(v, flags, width, prec, conv):
+    """One integer conversion with C's rules (Python's % differs for # + and .0)."""
+    signed = conv in "di"
+    if v < 0 and not signed:
+        v &= (1 << 32) - 1                # C's unsigned view of a negative int
+    digits = _BASES[conv] % abs(v)
+    if prec is not None:
+        p = int(prec)
+        digits = "" if p == 0 and v == 0 else digits.rjust(p, "0")
+    prefix = ""
+    if signed:
+        if v < 0:
+            prefix = "-"
+        elif "+" in flags:
+            prefix = "+"
+        elif " " in flags:
+            prefix = " "
+    elif "#" in flags:
+        if conv == "o" and not digits.startswith("0"):
+            digits = "0" + digits
+        elif conv in "xX" and v != 0:
+            prefix = "0" + conv
+    w = int(width) if width else 0
+    pad = w - len(prefix) - len(digits)
+    if pad <= 0:
+        return prefix + digits
+    if "-" in flags:
+        return prefix + digits + " " * pad
+    if "0" in flags and prec is None:
+        return prefix + "0" * pad + digits
+    return " " * pad + prefix + digits
+
+
+def _format_float(v, flags, width, prec, conv):
+    if "0" in flags and not math.isfinite(v):
+        flags = flags.replace("0", "")    # C pads inf and nan with blanks
+    spec = "%" + flags + (width or "") + ("." + prec if prec is not None else "")
+    return (spec + conv) % v

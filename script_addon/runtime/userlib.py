@@ -29,6 +29,8 @@ _KINDS = {str: "s", "str": "s", "string": "s", "track": "k", "tkptr": "k", "even
 def _kind(annotation):
     if annotation is inspect.Parameter.empty:
         return "r"
+    if isinstance(annotation, str):  # "from __future__ import annotations" quotes them
+        annotation = annotation.strip().strip("'\"")
     return _KINDS.get(annotation, "r")
 
 
