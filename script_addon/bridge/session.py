@@ -333,18 +333,12 @@ def run_text(text, scene=None, trusted=True, options=None, budget=None, frame0=N
     by default it is the scene's ``frame_start``."""
     scene = scene or bpy.context.scene
     key = text.name
-    old = SESSIONS.get(key)
     source = text.as_string()
     path = bpy.path.abspath(text.filepath) if text.filepath else ""
     session = Session(key, scene, source, filename=text.name, text_name=text.name,
                       path=path, trusted=trusted, options=options, budget=budget,
                       frame0=frame0)
-    if old is not None:
-        session.mirror = old.mirror
-        old.detach()
-    SESSIONS[key] = session
-    session.run()
-    return session
+    return _replace(key, session)
 
 
 def run_file(path, scene=None, trusted=True, options=None, budget=None, frame0=None):
@@ -356,9 +350,14 @@ def run_file(path, scene=None, trusted=True, options=None, budget=None, frame0=N
     with open(path, encoding="utf-8") as f:
         source = f.read()
     key = os.path.basename(path)
-    old = SESSIONS.get(key)
     session = Session(key, scene, source, filename=path, path=path, trusted=trusted,
                       options=options, budget=budget, frame0=frame0)
+    return _replace(key, session)
+
+
+def _replace(key, session):
+    """Make ``session`` the program ``key``'s run, reusing the old run's objects."""
+    old = SESSIONS.get(key)
     if old is not None:
         session.mirror = old.mirror
         old.detach()

@@ -120,7 +120,7 @@ class Compiler:
         # MAX_DEPTH bounds the nesting; this lets both this compiler and
         # Python's compile() reach it whatever the caller's stack depth
         old_limit = sys.getrecursionlimit()
-        sys.setrecursionlimit(max(old_limit, _stack_depth() + COMPILE_STACK))
+        sys.setrecursionlimit(max(old_limit, stack_depth() + COMPILE_STACK))
         try:
             module = self._unit(items)
             code = compile(module, filename, "exec", dont_inherit=True, optimize=0)
@@ -818,7 +818,8 @@ def _at(n, col):
     return N.Empty(n.line, col)
 
 
-def _stack_depth():
+def stack_depth():
+    """How many Python frames are below the caller (for recursion limits)."""
     f = sys._getframe(1)
     n = 0
     while f is not None:

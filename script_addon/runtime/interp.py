@@ -21,7 +21,7 @@ from pathlib import Path
 from .. import builtins as _builtins_pkg  # noqa: F401  (registers the built-ins)
 from ..builtins.registry import BUILTINS
 from ..errors import ScriptError, ScriptRuntimeError, ScriptTimeout, line_of
-from ..lang.compiler import Compiler
+from ..lang.compiler import Compiler, stack_depth
 from ..lang.parser import parse
 from ..lang.symbols import CONSTANTS, DEFAULTS, Symbols
 from . import events
@@ -301,7 +301,7 @@ class Runtime:
     def call_guarded(self, fn, *args):
         """Run compiled code under the runaway guard; errors become ScriptErrors."""
         old_limit = sys.getrecursionlimit()
-        depth = _depth()
+        depth = stack_depth()
         # the limit is relative to where Script code starts, so it holds as set
         sys.setrecursionlimit(depth + self.recursion_limit + 200)
         self._rec_base = depth
@@ -497,15 +497,6 @@ class Runtime:
         if d is not None and hasattr(d, "close"):
             d.close()
         self.display = None
-
-
-def _depth():
-    f = sys._getframe(1)
-    n = 0
-    while f is not None:
-        n += 1
-        f = f.f_back
-    return n
 
 
 __all__ = ["Runtime", "CONSTANTS"]
