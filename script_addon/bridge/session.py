@@ -248,16 +248,16 @@ class Session:
 
     def _cycles(self, target):
         """Run cycles until ``target`` are done (under one runaway guard call;
-        the time budget restarts for every root's activation cycle)."""
+        the time budget restarts for every activation cycle of the tree)."""
         rt = self.rt
         arm, budget = rt.watchdog.arm, rt.budget
         activate = _events.activate
         every = self.checkpoint_every
         while self.done < target:
             self._muted = self.done < self.high
+            arm(budget)
             for root in list(rt.roots):
                 if not root.dead:
-                    arm(budget)
                     activate(root)
             self.done += 1
             self.cycles_run += 1
