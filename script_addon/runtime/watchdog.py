@@ -1,16 +1,25 @@
 """The runaway guard: a time budget for top-level statements and cycles.
 
-Arming costs one clock read and an event set; nothing is added to loops.
-A daemon thread wakes every few hundredths of a second while armed and, when
-the deadline has passed, raises :class:`ScriptTimeout` asynchronously in the
-thread that runs Script code (``PyThreadState_SetAsyncExc``). The exception
-surfaces at the next bytecode of the runaway loop, so its traceback names the
-Script line that was running.
+Nothing is added to loops; arming is one system call. Two mechanisms, by
+the thread that runs Script code:
+
+* the main thread (the terminal, Blender's handlers and operators, headless
+  rendering): an interval timer (``setitimer``) delivers ``SIGALRM`` at the
+  deadline; Python runs the handler at the next bytecode of the main thread,
+  which raises :class:`ScriptTimeout` there, so the traceback names the Script
+  line that was running. No second Python thread exists: inside Blender a
+  Python thread that runs while Blender executes C code (operators, undo)
+  corrupts memory, so the guard must not use one there.
+* any other thread (a Blender render job calling frame handlers, or a
+  platform without ``setitimer``): a daemon thread polls while armed and
+  raises the timeout asynchronously in the armed thread
+  (``PyThreadState_SetAsyncExc``).
 """
 
 from __future__ import annotations
 
 import ctypes
+import signal
 import threading
 import time
 
@@ -21,11 +30,41 @@ _set_async_exc = ctypes.PYFUNCTYPE(ctypes.c_int, ctypes.c_ulong, ctypes.py_objec
 _clear_async_exc = ctypes.PYFUNCTYPE(ctypes.c_int, ctypes.c_ulong, ctypes.c_void_p)(
     ("PyThreadState_SetAsyncExc", ctypes.pythonapi))
 POLL = 0.02
+HAS_TIMER = hasattr(signal, "setitimer") and hasattr(signal, "SIGALRM")
 
 
 class _Timeout(ScriptTimeout):
     def __init__(self, *args):
         super().__init__("time budget exceeded")
+
+
+class _Alarm:
+    """The one SIGALRM handler; it serves whichever watchdog is armed."""
+
+    armed = None           # the Watchdog whose timer is running
+    previous = None        # the handler that was installed before ours
+    installed = False
+
+    @classmethod
+    def install(cls):
+        if not cls.installed:
+            cls.previous = signal.signal(signal.SIGALRM, cls.handler)
+            cls.installed = True
+
+    @classmethod
+    def handler(cls, signum, frame):
+        wd = cls.armed
+        if wd is not None and wd.active and time.monotonic() >= wd.deadline - 0.001:
+            wd.active = False
+            cls.armed = None
+            raise _Timeout()
+        prev = cls.previous
+        if callable(prev):
+            prev(signum, frame)
+
+
+def _main_thread():
+    return threading.current_thread() is threading.main_thread()
 
 
 class Watchdog:
@@ -36,6 +75,7 @@ class Watchdog:
         self.budget = 0.0
         self.active = False
         self.fired = False
+        self._timer = False        # armed through SIGALRM (main thread)
         self._tid = None
         self._lock = threading.Lock()
         self._wake = threading.Event()
@@ -44,12 +84,24 @@ class Watchdog:
     def arm(self, budget):
         """(Re)start the budget for the calling thread; ``budget <= 0`` disables."""
         if budget is None or budget <= 0:
-            self.active = False
+            self.disarm()
             return
         if self.fired:
             self.disarm()
         self.budget = budget
         self.deadline = time.monotonic() + budget
+        if HAS_TIMER and _main_thread():
+            try:
+                _Alarm.install()
+            except (ValueError, OSError):   # no signals here: use the thread
+                pass
+            else:
+                self.active = True
+                self._timer = True
+                _Alarm.armed = self
+                signal.setitimer(signal.ITIMER_REAL, budget)
+                return
+        self._timer = False
         if not self.active:
             self._tid = threading.get_ident()
             self.active = True
@@ -60,6 +112,13 @@ class Watchdog:
             self._wake.set()
 
     def disarm(self):
+        if self._timer:
+            self.active = False
+            self._timer = False
+            if _Alarm.armed is self:
+                _Alarm.armed = None
+                signal.setitimer(signal.ITIMER_REAL, 0)
+            return
         with self._lock:
             self.active = False
             if self.fired:
@@ -71,10 +130,11 @@ class Watchdog:
         while True:
             self._wake.wait()
             self._wake.clear()
-            while self.active:
+            while self.active and not self._timer:
                 time.sleep(POLL)
                 with self._lock:
-                    if self.active and not self.fired and time.monotonic() > self.deadline:
+                    if (self.active and not self._timer and not self.fired
+                            and time.monotonic() > self.deadline):
                         self.fired = True
                         self.active = False
                         _set_async_exc(self._tid, _Timeout)
