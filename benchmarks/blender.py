@@ -27,6 +27,7 @@ sys.path.insert(0, ROOT)
 
 import bpy  # noqa: E402
 
+from timing import best as _best  # noqa: E402  (benchmarks/timing.py)
 from script_addon import bridge  # noqa: E402
 from script_addon.bridge import bake as B  # noqa: E402
 from script_addon.bridge import session as S  # noqa: E402
@@ -39,13 +40,8 @@ BAKE_FRAMES = 500
 REPEATS = 3
 
 
-def best(fn, repeats=REPEATS):
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
+def best(fn, repeat=REPEATS):
+    return _best(fn, repeat)
 
 
 def program(n):

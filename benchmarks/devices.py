@@ -26,6 +26,7 @@ sys.path.insert(0, ROOT)
 
 import numpy as np  # noqa: E402
 
+from timing import best as _best  # noqa: E402  (benchmarks/timing.py)
 from script_addon.devices import open_device  # noqa: E402
 from script_addon.view.pipeline import Viewing  # noqa: E402
 from script_addon.view.wireframe import unique_edges, wireframe_segments  # noqa: E402
@@ -96,13 +97,7 @@ def python_project(view, pts):
     return out
 
 
-def best(fn, repeat=5):
-    ts = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        ts.append(time.perf_counter() - t)
-    return min(ts)
+best = _best
 
 
 def main():

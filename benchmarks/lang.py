@@ -14,22 +14,17 @@ from __future__ import annotations
 
 import os
 import sys
-import time
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
+from timing import best as _best  # noqa: E402  (benchmarks/timing.py)
 from script_addon.runtime.interp import Runtime  # noqa: E402
 
 REPEAT = 5
 
 
 def best(fn, repeat=REPEAT):
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
+    return _best(fn, repeat)
 
 
 # ---------------------------------------------------------------- workloads

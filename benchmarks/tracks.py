@@ -12,12 +12,12 @@ Times are the best of a few repeats (time.perf_counter).
 import math
 import os
 import sys
-import time
 from bisect import bisect_right
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 
+from timing import best as _best  # noqa: E402  (benchmarks/timing.py)
 from script_addon.tracks import Track, spline_array, spline_curve, spline_value  # noqa: E402
 
 NMARKS = 50
@@ -26,13 +26,8 @@ NSAMPLES = 1_000_000
 REPEATS = 5
 
 
-def best(fn, repeats=REPEATS):
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
+def best(fn, repeat=REPEATS):
+    return _best(fn, repeat)
 
 
 def mark(i):

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 
 from ..errors import ScriptSyntaxError
 from . import nodes as N
-from .symbols import CONSTANTS, DEFAULTS, TYPES, ProcSym, Symbols, value_type
+from .symbols import CONSTANTS, DEFAULTS, ProcSym, Symbols, value_type
 
 MAX_DEPTH = 300          # nesting of expressions and statements
 MAX_LOOPS = 20           # nested loops in one procedure (CPython's block limit)
@@ -850,8 +850,8 @@ def _fix_locations(root):
                 if getattr(node, "end_lineno", None) is None:
                     node.end_lineno = line
                     node.end_col_offset = col + 1
-        for field in node._fields:
-            value = getattr(node, field, None)
+        for name in node._fields:
+            value = getattr(node, name, None)
             if value.__class__ is list:
                 for item in value:
                     if isinstance(item, AST):
