@@ -33,7 +33,6 @@ import bpy
 
 from ..errors import ScriptError
 from ..lang.parser import Incomplete, parse
-from ..runtime import events
 from . import camera as _camera
 from . import session as S
 from . import ui_state
@@ -107,35 +106,6 @@ def _lines_of(sess):
     return lines
 
 
-def _replay(sess, target, fresh):
-    """Run cycles up to ``target`` as ``Session.seek`` does, but print output
-    again for the ``fresh`` roots (the plays the statement started)."""
-    rt = sess.rt
-    fresh = {id(r) for r in fresh}
-    every = getattr(sess, "checkpoint_every", S.CHECKPOINT_EVERY)
-
-    def cycles():
-        while sess.done < target:
-            shown = sess.done < sess.high
-            for root in list(rt.roots):
-                if not root.dead:
-                    sess._muted = shown and id(root) not in fresh
-                    rt.watchdog.arm(rt.budget)
-                    events.activate(root)
-            sess.done += 1
-            sess.cycles_run = getattr(sess, "cycles_run", 0) + 1
-            sess.high = max(sess.high, sess.done)
-            if sess.done % every == 0:
-                sess._checkpoint()
-
-    try:
-        rt.call_guarded(cycles)
-    except ScriptError as e:
-        sess._fail(e)
-    finally:
-        sess._muted = False
-
-
 def run_statement(sess, text):
     """Run console input ``text`` in ``sess``.
 
@@ -186,7 +156,7 @@ def run_statement(sess, text):
         sess.error, sess.error_reported, sess.paused = None, False, False
         scene = sess.scene
         if scene is not None:
-            _replay(sess, sess.cycles_for(scene.frame_current), fresh)
+            sess.replay(sess.cycles_for(scene.frame_current), fresh)
             if sess.mirror is not None:
                 sess.mirror.sync(sess.world, full=True)
                 sess._needs_full = False

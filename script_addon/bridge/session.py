@@ -246,18 +246,22 @@ class Session:
                 self._needs_full = True
         return ok
 
-    def _cycles(self, target):
+    def _cycles(self, target, fresh=frozenset()):
         """Run cycles until ``target`` are done (under one runaway guard call;
-        the time budget restarts for every activation cycle of the tree)."""
+        the time budget restarts for every activation cycle of the tree).
+        Output of cycles that already ran once is muted, except that of the
+        roots whose ids are in ``fresh`` (plays started since)."""
         rt = self.rt
         arm, budget = rt.watchdog.arm, rt.budget
         activate = _events.activate
         every = self.checkpoint_every
         while self.done < target:
-            self._muted = self.done < self.high
+            replayed = self._muted = self.done < self.high
             arm(budget)
             for root in list(rt.roots):
                 if not root.dead:
+                    if fresh:
+                        self._muted = replayed and id(root) not in fresh
                     activate(root)
             self.done += 1
             self.cycles_run += 1
@@ -265,6 +269,16 @@ class Session:
                 self.high = self.done
             if self.done % every == 0:
                 self._checkpoint()
+
+    def replay(self, target, fresh=()):
+        """Run forward to ``target`` cycles from the current state, printing
+        again the output of the ``fresh`` roots; a Script error pauses."""
+        try:
+            self.rt.call_guarded(self._cycles, target, {id(r) for r in fresh})
+        except ScriptError as e:
+            self._fail(e)
+        finally:
+            self._muted = False
 
     def invalidate(self, after=0):
         """Forget checkpoints past ``after`` cycles (tracks or program edited)."""
