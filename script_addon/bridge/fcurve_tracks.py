@@ -72,7 +72,7 @@ from __future__ import annotations
 
 import math
 import re
-from bisect import bisect_left, bisect_right
+from bisect import bisect_right
 
 import bpy
 import numpy as np
@@ -473,25 +473,19 @@ class FCurveTrack(Track):
     def _read(self):
         return self._keys, self._vals
 
+    # the marks are kept in memory as by a plain Track (its hooks edit them);
+    # each change is then written to the F-curves by _store()
     def _write(self, key, values):
         if self._hold:
             return self._drop()
-        keys = self._keys
-        i = bisect_left(keys, key)
-        if i < len(keys) and keys[i] == key:
-            self._vals[i] = values
-        else:
-            keys.insert(i, key)
-            self._vals.insert(i, values)
+        Track._write(self, key, values)
         self._store()
 
     def _erase(self, key):
         if self._hold:
             return self._drop()
         n = self.nvalues
-        i = bisect_left(self._keys, key)
-        del self._keys[i]
-        del self._vals[i]
+        Track._erase(self, key)
         self._manual.pop(key, None)
         if not self._keys:
             self._declared = n
@@ -500,9 +494,7 @@ class FCurveTrack(Track):
     def _write_all(self, keys, values, nvalues):
         if self._hold:
             return self._drop()
-        self._keys = list(keys)
-        self._vals = list(values)
-        self._declared = nvalues
+        Track._write_all(self, keys, values, nvalues)
         present = set(self._keys)
         self._manual = {k: v for k, v in self._manual.items() if k in present}
         self._store()
