@@ -13,8 +13,7 @@ import sys
 from pathlib import Path
 
 from .errors import ScriptError, UsageError
-
-USER_BUILTINS = "script_builtins.py"   # auto-loaded from SCRIPT_PATH folders (trusted)
+from .runtime.userlib import USER_BUILTINS  # noqa: F401  (the auto-loaded module's name)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -100,9 +99,7 @@ def make_runtime(args, out=None, err=None, stdin=None):
                  trusted=not args.untrusted,
                  budget=DEFAULT_BUDGET if args.budget is None else args.budget,
                  recursion_limit=args.recursion or DEFAULT_RECURSION)
-    for d in os.environ.get("SCRIPT_PATH", "").split(os.pathsep):
-        if d and (Path(d) / USER_BUILTINS).is_file():
-            rt.load_builtins_file(Path(d) / USER_BUILTINS)
+    rt.load_user_builtins_from(os.environ.get("SCRIPT_PATH", "").split(os.pathsep))
     for f in args.builtins:
         rt.load_builtins_file(f)
     return rt
@@ -190,9 +187,8 @@ def main(argv=None, stdin=None, stdout=None, stderr=None):
                 if not path.is_file():
                     stderr.write(f"script: usage error: no such file: {f}\n")
                     return 2
-                user = path.resolve().parent / USER_BUILTINS
-                if user.is_file() and rt.trusted:
-                    rt.load_builtins_file(user)
+                if rt.trusted:
+                    rt.load_user_builtins_from([path.resolve().parent])
                 rt.run_file(path)
         return 0
     except ScriptError as e:

@@ -183,14 +183,10 @@ class Session:
 
     def _load_user_builtins(self):
         import os
-        from ..cli import USER_BUILTINS
         dirs = [self.rt.current_dir] if self.rt.current_dir else []
-        dirs += [d for d in os.environ.get("SCRIPT_PATH", "").split(os.pathsep) if d]
+        dirs += os.environ.get("SCRIPT_PATH", "").split(os.pathsep)
         dirs += list(self.options.get("path") or [])
-        for d in dirs:
-            p = os.path.join(d, USER_BUILTINS)
-            if os.path.isfile(p):
-                self.rt.load_builtins_file(p)
+        self.rt.load_user_builtins_from(dirs)
         for p in self.options.get("builtins") or ():   # --builtins FILE.py
             self.rt.load_builtins_file(p)
 

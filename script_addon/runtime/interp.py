@@ -25,7 +25,7 @@ from ..lang.compiler import Compiler, stack_depth
 from ..lang.parser import parse
 from ..lang.symbols import CONSTANTS, DEFAULTS, Symbols
 from . import events
-from .userlib import load_user_builtins
+from .userlib import USER_BUILTINS, load_user_builtins
 from .watchdog import Watchdog
 
 DEFAULT_BUDGET = 10.0        # seconds per top-level statement or activation cycle
@@ -151,6 +151,13 @@ class Runtime:
             self.add_builtin(b)
         self._builtin_files.add(key)
         return [b.name for b in added]
+
+    def load_user_builtins_from(self, folders):
+        """Load the ``script_builtins.py`` of each folder that has one."""
+        for d in folders:
+            p = os.path.join(str(d), USER_BUILTINS)
+            if d and os.path.isfile(p):
+                self.load_builtins_file(p)
 
     # ------------------------------------------------------------ services
     def write(self, text):

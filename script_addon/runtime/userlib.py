@@ -22,6 +22,7 @@ from pathlib import Path
 from ..builtins.registry import Builtin, parse_sig
 from ..errors import ScriptError, ScriptRuntimeError
 
+USER_BUILTINS = "script_builtins.py"   # auto-loaded from SCRIPT_PATH and program folders
 _count = itertools.count()
 _KINDS = {str: "s", "str": "s", "string": "s", "track": "k", "tkptr": "k", "event": "e"}
 
