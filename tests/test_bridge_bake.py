@@ -174,8 +174,8 @@ def test_a_script_error_during_the_bake_leaves_the_scene_exactly_as_it_was(addon
 track trk;
 script late() { if (t % 3 == 0) tkinsert(trk, t, t * t);
                 if (t == 8) setobj("arm", "px", sqrt(-1)); }
-play s();
-play late();"""), name="late.s")
+script both() { on (t == 0) { start s(); start late(); } }
+play both();"""), name="late.s")
     assert sess.error is None
     scene.frame_start, scene.frame_end = START, END
     scene.frame_set(4)

@@ -163,3 +163,66 @@ def test_errors_and_usage(tmp_path):
     assert rc == 2 and "unknown render engine 'NOPE'" in err and "BLENDER_WORKBENCH" in err
     assert res["two"][0] == 2 and "exactly one program" in res["two"][2]
     assert res["frames"][0] == 2 and "--frames" in res["frames"][2]
+
+
+#: Two plays one after the other, output between and after them, and the
+#: ReGIS display opened before and closed after the last play (issue 11).
+TWO_PLAYS = """
+ldobj("arm");
+real n;
+initdisplay();
+script draw(real k, last) {
+    n = n + 1;
+    setobj("arm", "rz", n * 0.2 * k);
+    cleardisplay(); displayobj("arm"); flushdisplay();
+    print("draw %g t=%g\\n", k, t);
+    if (t == last) stop;
+}
+print("begin\\n");
+play draw(1, 2);
+print("between n=%g\\n", n);
+play draw(2, 1);
+print("done n=%g\\n", n);
+closedisplay();
+"""
+
+
+def test_render_without_frames_renders_the_programs_frames(tmp_path):
+    prog = tmp_path / "two.s"
+    prog.write_text(TWO_PLAYS)
+    ref = tmp_path / "terminal.rgs"
+    term = start([str(prog), "--display", "regis", "--output", str(ref)])
+    rgs = tmp_path / "blender.rgs"
+    proc = start([str(prog), "--render", str(tmp_path / "r"), "--display", "regis",
+                  "--output", str(rgs)])
+    rc_t, out_t, err_t = finish(term)
+    assert (rc_t, err_t) == (0, ""), err_t
+    assert out_t.splitlines() == ["begin", "draw 1 t=0", "draw 1 t=1", "draw 1 t=2",
+                                  "between n=3", "draw 2 t=0", "draw 2 t=1", "done n=5"]
+    rc, out, err = finish(proc)
+    assert rc == 0, (out[-2000:], err[-2000:])
+    # the program's five cycles are frames 1..5, and nothing more
+    assert sorted(p.name for p in (tmp_path / "r").glob("*.png")) == [
+        f"frame_{f:04d}.png" for f in range(1, 6)]
+    assert [fr["frame"] for fr in motion(tmp_path / "r")["frames"]] == [1, 2, 3, 4, 5]
+    # its output once, in order, as in the terminal (then Blender's render
+    # log and our closing line)
+    lines = out.splitlines()
+    ours = out_t.splitlines()
+    assert lines[:len(ours)] == ours, out
+    assert all(lines.count(line) == 1 for line in ours), out
+    assert lines[-1].startswith("script: rendered frames 1..5"), out
+    assert "script:" not in err and " error: " not in err, err   # (Blender's EGL noise aside)
+    # closedisplay() after the last play ran: the terminal's file, byte for byte
+    assert rgs.read_bytes() == ref.read_bytes() and ref.stat().st_size > 0
+
+
+def test_a_script_error_while_rendering_is_printed_once(tmp_path):
+    prog = tmp_path / "late.s"
+    prog.write_text('ldobj("ball");\nscript a() { if (t == 1) stop; }\n'
+                    'script b() { setobj("ball", "px", 1 / (t - 2)); }\n'
+                    'print("hi\\n");\nplay a();\nplay b();\n')
+    rc, out, err = finish(start([str(prog), "--render", str(tmp_path / "r")]))
+    assert rc == 1 and out == "hi\n"
+    assert err.count("error:") == 1 and f"{prog}:3:" in err and "division by zero" in err
+    assert "Traceback" not in err

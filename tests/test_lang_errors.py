@@ -237,7 +237,19 @@ def test_budget_is_armed_per_top_level_statement_and_per_cycle():
     assert calls == [3.0, 3.0, 3.0]
     calls.clear()
     rt.run_source("script s() { if (t == 4) stop; }\nplay s();", "b.s")
-    assert len(calls) == 1 + 5          # the play statement, then its 5 cycles
+    # the play statement, its 5 cycles, and the top level resuming after it
+    assert len(calls) == 1 + 5 + 1
+
+
+def test_a_runaway_top_level_loop_around_a_play_is_stopped():
+    # a loop lowered around a play (lang/toplevel.py) is still guarded: the
+    # budget restarts when the top level resumes, not at every jump
+    rt = Runtime(out=lambda s: None, budget=0.3)
+    src = ("real go; script s() { stop; }\nwhile (1) {\n if (go) play s();\n}\n")
+    with pytest.raises(ScriptError) as exc:
+        rt.run_source(src, "spin.s")
+    assert "time budget of 0.3 s exceeded" in exc.value.message
+    assert exc.value.line in (2, 3)
 
 
 def test_zero_budget_disables_the_guard():

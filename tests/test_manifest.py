@@ -145,9 +145,11 @@ def test_built_package_installs_and_enables_as_an_extension(built_package, tmp_p
         sample = os.path.join(os.path.dirname(module.__file__), "samples", "hello.s")
         sess = session.run_file(sample, bpy.context.scene)
         assert sess.error is None, sess.error
-        bpy.context.scene.frame_set(5)
-        assert list(sess.log) == ["Script says hello; counting to 5", "done"] + [
+        bpy.context.scene.frame_set(5)             # cycles 0..4: the play's last
+        assert list(sess.log) == ["Script says hello; counting to 5"] + [
             f"t={{t}}  t^2={{t * t}}" for t in range(5)], list(sess.log)
+        bpy.context.scene.frame_set(6)             # past it: the rest of the top level
+        assert list(sess.log)[-1] == "done", list(sess.log)
         # the UI parts are there: preferences, console language, panels
         prefs = bpy.context.preferences.addons[name].preferences
         assert (prefs.trusted, prefs.budget, prefs.display) == (True, 10.0, "NONE")

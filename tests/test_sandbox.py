@@ -121,6 +121,7 @@ def test_generated_code_only_uses_mangled_names():
         "tkinsert(px, 1, 1);",
         "eval = getattr(1, \"s\", px);",
         "play exec(0);",
+        "for (eval = 0; eval < 3; eval++) { if (eval == 1) continue; play exec(eval); }",
     ])
     rt = Runtime(out=lambda s: None)
     unit = rt.compile(src, "m.s")

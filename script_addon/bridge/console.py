@@ -19,10 +19,13 @@ accumulate.
 The timeline decides the state (SPEC §6), so a console statement is added to
 the program's top level: the session goes back to its top-level state (cycle
 0), runs the statement there, takes that as the new starting point, and
-computes the timeline up to the current frame again. A ``play`` typed in the
-console therefore starts at ``frame_start`` like one in the text, and
-scrubbing keeps it. Output of frames that were already shown is not printed
-again, except for the plays the statement itself started.
+computes the timeline up to the current frame again. A console entry is a
+top level of its own (runtime/timeline.py) that runs alongside the
+program's: a ``play`` typed in the console starts at ``frame_start`` like
+the first one in the text, and a second ``play`` in the same entry waits
+for the first one's tree to stop, as in a program. Scrubbing keeps it.
+Output of frames that were already shown is not printed again, except for
+what the entry itself does.
 """
 
 from __future__ import annotations
@@ -140,7 +143,7 @@ def run_statement(sess, text):
         if sess.done and 0 in sess.checkpoints:
             rt.restore(sess.checkpoints[0])
             sess.done = 0
-        before = list(rt.roots)
+        before = list(rt.tops)
         try:
             rt.run_source(text, FILENAME, offset)
         except ScriptError as e:
@@ -149,7 +152,8 @@ def run_statement(sess, text):
             out.append(("ERROR", e.format() + "\n"))
         lines.extend(text.split("\n"))
         rt.sources[FILENAME] = "\n".join(lines)   # carets for errors in old statements
-        fresh = [r for r in rt.roots if all(r is not b for b in before)]
+        fresh = [k for k in rt.tops if all(k is not b for b in before)]
+        sess.length = None if rt.tops else 0      # the program changed
         sess.checkpoints.clear()
         sess._keys = []
         sess._checkpoint()

@@ -1,8 +1,10 @@
 """Headless rendering: ``python -m script_addon FILE.s --render DIR``.
 
-Runs the program in Blender's ``bpy`` module, binds its plays to the
-timeline and renders frames A..B (``--frames A:B``; ``--frames N`` is 1..N;
-default the scene range, 1..250) to ``DIR/frame_0001.png`` ... with
+Runs the program in Blender's ``bpy`` module on the scene's timeline (SPEC
+§6: cycle n is frame 1 + n) and renders frames A..B (``--frames A:B``;
+``--frames N`` is 1..N; by default the program's frames, from 1 to the frame
+where its last play ends, or the scene range, 1..250, when the program is
+still running after RENDER_LOOKAHEAD cycles) to ``DIR/frame_0001.png`` ... with
 ``--engine`` (default ``BLENDER_WORKBENCH``, object colours shown) at
 640 x 480 (unless the program's Script camera sets the render size), and
 writes ``DIR/motion.json``. ``--blend FILE`` also saves the scene, with the
@@ -37,6 +39,13 @@ matrix_world has, in double precision, and right for hidden objects too,
 which Blender does not evaluate); ``hidden`` lists the objects not rendered.
 ``camera`` is the scene camera's matrix_world.
 
+The program's printed output and warnings appear on the terminal as they do
+without ``--render``: once each, in order (frames computed again for the
+render print nothing again); a Script error is printed once. The statements
+after the last play run when the program is run to its end (before the
+frames are rendered, when the range is the program's own), so a display
+file written with ``--display regis --output F`` equals the terminal's.
+
 Exit status as the terminal interpreter: 0 success, 1 Script error (or a
 failed render), 2 usage error.
 """
@@ -57,14 +66,22 @@ from .mirror import PROP_NAME
 DEFAULT_ENGINE = "BLENDER_WORKBENCH"
 RESOLUTION = (640, 480)
 CAMERA_NAME = "Script Render Camera"
+RENDER_LOOKAHEAD = 10000       # cycles run ahead to find the end of a program
 
 
-def frame_range(args, scene):
-    """(A, B) from ``--frames``; raises UsageError."""
+def frame_range(args, scene, sess=None):
+    """(A, B) from ``--frames``, else the program's frames (``sess`` run
+    ahead to its end), else the scene range; raises UsageError."""
     from ..cli import parse_frames
     first, last = parse_frames(args.frames)
     if first is None and last is None:
-        return scene.frame_start, scene.frame_end
+        length = sess.run_ahead(RENDER_LOOKAHEAD) if sess is not None else None
+        if length is None:
+            return scene.frame_start, scene.frame_end
+        a = sess.frame0
+        b = a + max(length, 1) - 1
+        sess.invalidate(sess.cycles_for(b))    # keep no checkpoints past the render
+        return a, b
     if first is None:
         if last < 1:
             raise UsageError("--frames N needs N >= 1 with --render")
@@ -200,7 +217,7 @@ def render_main(args, stdout, stderr):
     bpy.ops.wm.read_factory_settings(use_empty=True)
     scene = bpy.context.scene
     setup_scene(scene, engine)
-    a, b = frame_range(args, scene)
+    frame_range(args, scene)              # usage errors before anything runs
     os.makedirs(out_dir, exist_ok=True)
     options = {
         "display": args.display or os.environ.get("SCRIPT_DISPLAY") or "none",
@@ -211,21 +228,22 @@ def render_main(args, stdout, stderr):
     }
     bridge.register()
     try:
+        # the session prints the program's output and its one error itself
         sess = S.run_file(path, scene, trusted=not args.untrusted, options=options,
-                          budget=args.budget)
+                          budget=args.budget, echo=stdout.write, echo_err=stderr.write)
         if sess.error is not None:
-            stderr.write(sess.error.format() + "\n")
+            return 1
+        a, b = frame_range(args, scene, sess)
+        if sess.error is not None:
             return 1
         if scene.camera is None:
             span = (scene.frame_start, max(scene.frame_end, b))
             bounds = scene_bounds(sess, *span)
             if sess.error is not None:
-                stderr.write(sess.error.format() + "\n")
                 return 1
             framing_camera(scene, bounds)
         frames = record_motion(sess, scene, a, b)
         if frames is None:
-            stderr.write(sess.error.format() + "\n")
             return 1
         motion = {"format": "script-motion", "version": 1, "program": path,
                   "fps": scene.render.fps, "frame_start": a, "frame_end": b,
@@ -243,8 +261,11 @@ def render_main(args, stdout, stderr):
         finally:
             scene.frame_start, scene.frame_end = saved_range
         if sess.error is not None:
-            stderr.write(sess.error.format() + "\n")
             return 1
+        # a render of the whole program ends: the statements after its last
+        # play have run (once); a display left open is closed, as at the end
+        # of the terminal interpreter
+        sess.rt.close()
         stdout.write(f"script: rendered frames {a}..{b} of {os.path.basename(path)} "
                      f"to {out_dir}\n")
         if args.blend:

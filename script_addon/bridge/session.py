@@ -1,9 +1,14 @@
 """A Script program running inside Blender, bound to a scene's timeline.
 
 A :class:`Session` owns one interpreter :class:`Runtime` whose object world is
-mirrored into Blender. Running the program executes its top level; each
-``play`` binds a root event to the timeline (cycle 0 at the scene's
-``frame_start`` at bind time). The frame then decides the state:
+mirrored into Blender. The timeline plays exactly the program the terminal
+plays (SPEC §6, runtime/timeline.py): running the program executes its top
+level up to its first ``play``; cycle n of the program, counted over all its
+plays, is frame ``frame0 + n`` (``frame0`` is the scene's ``frame_start`` at
+run time); statements between two plays run at the start of the next play's
+first cycle, and those after the last play in the step after its last cycle
+(frames past the program's end show that final state). The continuation of
+the top level is part of every checkpoint. The frame then decides the state:
 :meth:`Session.seek` runs cycles forward from the current state, or restores
 the nearest earlier checkpoint and runs forward from there, so any frame,
 reached in any order, shows exactly the state that playing from the start
@@ -33,6 +38,7 @@ import bpy
 
 from ..errors import ScriptError, ScriptSyntaxError
 from ..runtime import events as _events
+from ..runtime import timeline as _timeline
 from ..runtime.interp import Runtime
 from . import camera as _camera
 from . import fcurve_tracks as _fcurve_tracks
@@ -59,7 +65,7 @@ class Session:
 
     def __init__(self, key, scene, source="", filename=None, text_name="", path="",
                  trusted=True, options=None, budget=None, frame0=None,
-                 checkpoint_every=None):
+                 checkpoint_every=None, echo=None, echo_err=None):
         self.key = key
         self.scene_name = scene.name
         self.source = source
@@ -89,6 +95,9 @@ class Session:
         self.mirror = None
         self.world = None
         self._muted = False
+        self.echo = echo              # also write program output here (--render)
+        self.echo_err = echo_err      # and errors and warnings here, instead of print
+        self.length = None            # cycles of the whole program, once it ended
 
     # -------------------------------------------------------------- setup
     @property
@@ -114,7 +123,7 @@ class Session:
         rt.world = self.world
         # the hot path: setobj straight into this world (same behaviour)
         rt.G["b_setobj"] = self.world.setobj_builtin()
-        rt.play_hook = self._bind
+        rt.suspend_plays = True       # a play suspends the top level (SPEC §6)
         _fcurve_tracks.attach(self, rt)   # track globals are F-curves
         rt.options["mute_display"] = lambda: self._muted  # re-run cycles draw nothing
         import os
@@ -127,17 +136,20 @@ class Session:
     def _write(self, text):
         if self._muted:
             return
+        if self.echo is not None:
+            self.echo(text)
         text = self._partial + text
         lines = text.split("\n")
         self._partial = lines.pop()
         self.log.extend(lines)
 
     def _write_err(self, text):
+        if self.echo_err is not None:
+            self.echo_err(text if text.endswith("\n") else text + "\n")
         for line in text.rstrip("\n").split("\n"):
             self.log.append(line)
 
-    def _bind(self, root):
-        self.rt.roots.append(root)
+    def _lock_interface(self):
         scene = self.scene
         if scene is not None and not scene.render.use_lock_interface:
             # the frame handler changes data while rendering: lock the UI
@@ -158,6 +170,7 @@ class Session:
         self.paused = False
         self.frame0 = scene.frame_start if self._frame0 is None else int(self._frame0)
         self.done = self.high = 0
+        self.length = None
         self.checkpoints.clear()
         self._keys = []
         self._needs_full = False
@@ -172,6 +185,10 @@ class Session:
             self.mirror.sync(self.world, full=True)
             _camera.sync_camera(self)
             return False
+        if self.rt.tops:
+            self._lock_interface()
+        else:
+            self.length = 0           # no play: the top level has ended
         self._checkpoint()
         self._save_binding()
         self.seek(scene.frame_current if frame is None else frame, sync=False)
@@ -196,7 +213,8 @@ class Session:
         if not self.error_reported:
             self.error_reported = True
             self._write_err(e.format())
-            print(e.format())
+            if self.echo_err is None:
+                print(e.format())
 
     # ------------------------------------------------------------- seeking
     def _checkpoint(self):
@@ -243,22 +261,26 @@ class Session:
         return ok
 
     def _cycles(self, target, fresh=frozenset()):
-        """Run cycles until ``target`` are done (under one runaway guard call;
-        the time budget restarts for every activation cycle of the tree).
-        Output of cycles that already ran once is muted, except that of the
-        roots whose ids are in ``fresh`` (plays started since)."""
+        """Run cycles of the program (runtime/timeline.py) until ``target``
+        are done or its top level has ended (under one runaway guard call;
+        the time budget restarts for every cycle). Output of cycles that
+        already ran once is muted, except that of the top levels whose ids
+        are in ``fresh`` (console statements run since)."""
         rt = self.rt
         arm, budget = rt.watchdog.arm, rt.budget
         activate = _events.activate
         every = self.checkpoint_every
-        while self.done < target:
+        before = None
+        while self.done < target and not _timeline.finished(rt.tops):
             replayed = self._muted = self.done < self.high
+            if fresh:
+                def before(top, replayed=replayed):
+                    self._muted = replayed and id(top) not in fresh
             arm(budget)
-            for root in list(rt.roots):
-                if not root.dead:
-                    if fresh:
-                        self._muted = replayed and id(root) not in fresh
-                    activate(root)
+            _timeline.cycle(list(rt.tops), activate, before)
+            if _timeline.finished(rt.tops):
+                # this step ran the statements after the last play (SPEC §6)
+                self.length = self.done
             self.done += 1
             self.cycles_run += 1
             if self.done > self.high:
@@ -268,13 +290,22 @@ class Session:
 
     def replay(self, target, fresh=()):
         """Run forward to ``target`` cycles from the current state, printing
-        again the output of the ``fresh`` roots; a Script error pauses."""
+        again the output of the ``fresh`` top levels; a Script error pauses."""
         try:
             self.rt.call_guarded(self._cycles, target, {id(r) for r in fresh})
         except ScriptError as e:
             self._fail(e)
         finally:
             self._muted = False
+
+    def run_ahead(self, limit):
+        """Run the program ahead (pure state only) until it ends or ``limit``
+        cycles are done; returns its number of cycles (its frames are
+        ``frame0`` .. ``frame0 + length - 1``), or None if it goes on longer
+        or failed. Ending it runs the statements after its last play."""
+        if self.length is None:
+            self.seek(self.frame0 + limit, sync=False)
+        return None if self.error is not None else self.length
 
     def invalidate(self, after=0):
         """Forget checkpoints past ``after`` cycles (tracks or program edited)."""
@@ -291,7 +322,7 @@ class Session:
     def detach(self):
         """Unbind from the timeline, keep the objects as they are."""
         if self.rt is not None:
-            self.rt.roots.clear()
+            self.rt.tops.clear()
         self._forget_binding()
         SESSIONS.pop(self.key, None)
 
@@ -351,9 +382,10 @@ def run_text(text, scene=None, trusted=True, options=None, budget=None, frame0=N
     return _replace(key, session)
 
 
-def run_file(path, scene=None, trusted=True, options=None, budget=None, frame0=None):
+def run_file(path, scene=None, trusted=True, options=None, budget=None, frame0=None,
+             echo=None, echo_err=None):
     """Run a ``.s`` file as a program bound to ``scene`` (``frame0`` as for
-    :func:`run_text`)."""
+    :func:`run_text`); ``echo``/``echo_err`` also get its output and errors."""
     import os
     scene = scene or bpy.context.scene
     path = os.path.abspath(path)
@@ -361,7 +393,8 @@ def run_file(path, scene=None, trusted=True, options=None, budget=None, frame0=N
         source = f.read()
     key = os.path.basename(path)
     session = Session(key, scene, source, filename=path, path=path, trusted=trusted,
-                      options=options, budget=budget, frame0=frame0)
+                      options=options, budget=budget, frame0=frame0, echo=echo,
+                      echo_err=echo_err)
     return _replace(key, session)
 
 

@@ -14,8 +14,10 @@ Generated shapes:
   instance's private memory (parameters, locals, ``t``, one flag per ``on``)
   into Python locals, runs the body and packs it back with ``t + 1``; and
   ``_S_new_s(args)`` which builds the memory of a new instance;
-* the unit's top-level statements become ``_S_unit()``, arming the runaway
-  guard before each statement.
+* the unit's top-level statements become ``_S_unit(_S_K, _S_pc)``, arming
+  the runaway guard before each statement; a top level with ``play`` in it
+  is a resumable state machine whose continuation is a small record
+  (lang/toplevel.py).
 """
 
 from __future__ import annotations
@@ -27,6 +29,7 @@ from dataclasses import dataclass, field
 from ..errors import ScriptSyntaxError
 from . import nodes as N
 from .symbols import CONSTANTS, DEFAULTS, ProcSym, Symbols, value_type
+from .toplevel import Lowering
 
 MAX_DEPTH = 300          # nesting of expressions and statements
 MAX_LOOPS = 20           # nested loops in one procedure (CPython's block limit)
@@ -166,26 +169,18 @@ class Compiler:
         top = _Scope("top")
         self.top = top
         defs = []
-        top_stmts = []
+        lowering = Lowering(self, top)        # the top level (lang/toplevel.py)
         visible = dict(self.symbols.globals)   # globals declared so far, in text order
         self._visible = visible
         for item in items:
             if isinstance(item, N.ProcDef):
                 defs.extend(self._procdef(item))
             elif isinstance(item, N.Decl):
-                top_stmts.extend(self._top_decl(item))
+                lowering.emit(self._top_decl(item))
             else:
-                stmts = self._stmt(item, top)
-                if stmts:
-                    arm = ast.Expr(value=_call("_S_arm", []))
-                    _loc(arm, item if item.line else N.Empty(1, 1))
-                    top_stmts.append(arm)
-                    top_stmts.extend(stmts)
-        glob = sorted(top.assigned_globals)
-        unit_body = ([ast.Global(names=glob)] if glob else []) + (top_stmts or [ast.Pass()])
-        fn = ast.FunctionDef(name="_S_unit", args=_noargs(), body=unit_body,
-                             decorator_list=[], returns=None)
-        _loc(fn, items[0] if items and items[0].line else N.Empty(1, 1))
+                lowering.item(item)
+        fn = lowering.function(sorted(top.assigned_globals),
+                               items[0] if items and items[0].line else N.Empty(1, 1))
         body = defs + [fn]
         module = ast.Module(body=body, type_ignores=[])
         _fix_locations(module)
@@ -445,11 +440,8 @@ class Compiler:
                 value, vt = self._value(s.value, scope)
             scope.returns.add(vt)
             return [_loc(ast.Return(value=value), s)]
-        if t is N.Play:
-            if scope.kind != "top":
-                raise self.error(s, "play is only allowed at top level (use start in a script)")
-            args = self._script_args(s, scope)
-            return [_loc(ast.Expr(value=_call("_S_play", [_name("s_" + s.name)] + args, s)), s)]
+        if t is N.Play:   # at top level, lang/toplevel.py lowers it
+            raise self.error(s, "play is only allowed at top level (use start in a script)")
         if t is N.Start:
             if scope.kind != "script":
                 raise self.error(s, "start is only allowed inside a script "
@@ -826,11 +818,6 @@ def stack_depth():
         n += 1
         f = f.f_back
     return n
-
-
-def _noargs():
-    return ast.arguments(posonlyargs=[], args=[], vararg=None, kwonlyargs=[],
-                         kw_defaults=[], kwarg=None, defaults=[])
 
 
 def _fix_locations(root):

@@ -25,6 +25,7 @@ from ..lang.compiler import Compiler, stack_depth
 from ..lang.parser import parse
 from ..lang.symbols import CONSTANTS, DEFAULTS, Symbols
 from . import events
+from .timeline import TopLevel
 from .userlib import USER_BUILTINS, load_user_builtins
 from .watchdog import Watchdog
 
@@ -78,10 +79,6 @@ def _pow(a, b):
     return math.pow(a, b)
 
 
-class _Play(Exception):
-    """Raised to unwind the top level when Blender binds a play (not an error)."""
-
-
 class Runtime:
     """One Script session."""
 
@@ -105,8 +102,8 @@ class Runtime:
         self.sources = {}            # filename -> source text (for carets)
         self.descriptions = {}       # (filename, line, col) -> "sqrt()"
         self.watchdog = Watchdog()
-        self.roots = []              # root instances of plays (Blender keeps them)
-        self.play_hook = None        # Blender: bind instead of running cycles
+        self.tops = []               # Blender: top levels bound to the timeline
+        self.suspend_plays = False   # Blender: a play suspends the top level
         self.frames_played = 0
         self.current_dir = None
         self._world = None
@@ -302,8 +299,25 @@ class Runtime:
         self._unit = G.pop("_S_unit")
 
     def _exec_unit(self):
-        fn, self._unit = self._unit, None
-        self.call_guarded(fn)
+        """Run the installed unit's top level (SPEC §6): in the terminal each
+        play runs until its tree has stopped, then the top level goes on; with
+        ``suspend_plays`` (Blender) it runs up to its first play and is kept in
+        :attr:`tops`, for the timeline to drive (runtime/timeline.py)."""
+        top = TopLevel(self._unit, self._unit.__code__.co_filename)
+        self._unit = None
+        if self.suspend_plays:
+            if self.call_guarded(top.resume) is not None:
+                self.tops.append(top)
+            return top
+        while self.call_guarded(top.resume) is not None:
+            self.call_guarded(self.run_play, top.root)
+        return top
+
+    @property
+    def roots(self):
+        """The root instance of the current (or last) play of each top level
+        bound to the timeline (Blender)."""
+        return [top.root for top in self.tops if top.root is not None]
 
     def call_guarded(self, fn, *args):
         """Run compiled code under the runaway guard; errors become ScriptErrors."""
@@ -314,8 +328,6 @@ class Runtime:
         self._rec_base = depth
         try:
             return fn(*args)
-        except _Play:
-            return None
         except ScriptTimeout as e:
             raise self._translate(e) from None
         except ScriptError as e:
@@ -332,13 +344,12 @@ class Runtime:
         self.watchdog.arm(self.budget)
 
     # --------------------------------------------------------------- play
-    def _play(self, script, *args):
+    def _play(self, top, pc, script, *args):
+        """``play`` (compiled top level): the new root; the top level resumes
+        at block ``pc`` once its tree has stopped."""
         root = events.start(None, script, *args)
-        if self.play_hook is not None:
-            self.play_hook(root)
-            return 0.0
-        self.run_play(root)
-        return 0.0
+        top.pc = pc
+        return root
 
     def run_play(self, root, frames=None):
         """Run cycles of ``root`` until it stops, is interrupted or hits the limit."""
@@ -473,15 +484,16 @@ class Runtime:
 
     # ------------------------------------------------------------ state
     def snapshot(self):
-        """A deep copy of the program state: globals, event trees, world."""
+        """A deep copy of the program state: globals, the top levels bound to
+        the timeline (where each stands, its play's event tree), the world."""
         user = {k: v for k, v in self.G.items() if k.startswith("v_")}
-        state = copy.deepcopy((user, self.roots, self.view))
+        state = copy.deepcopy((user, self.tops, self.view))
         world = self._world.snapshot() if self._world is not None and \
             hasattr(self._world, "snapshot") else None
         return state, world
 
     def restore(self, snap):
-        (user, roots, view), world = snap
+        (user, tops, view), world = snap
         # tracks keep their identity (a Blender track is its F-curves): the live
         # track takes the snapshot's marks, and references to it stay references
         memo = {}
@@ -491,9 +503,9 @@ class Runtime:
                 if live.marks() != value.marks() or live.nvalues != value.nvalues:
                     live.assign(value)
                 memo[id(value)] = live
-        user, roots, view = copy.deepcopy((user, roots, view), memo)
+        user, tops, view = copy.deepcopy((user, tops, view), memo)
         self.G.update(user)
-        self.roots = roots
+        self.tops = tops
         self.view = view
         if world is not None:
             self._world.restore(world)

@@ -1,0 +1,229 @@
+"""The top level of a program unit, lowered to a resumable state machine.
+
+SPEC §6 ("one timeline everywhere"): a ``play`` suspends the top level until
+its tree has stopped; then the program reads on. A live Python generator
+could suspend it, but cannot be copied, and Blender seeks by restoring
+copies of the whole state. So the top level is compiled the way C# and
+Python-to-C compilers lower ``await``/``yield``: into basic blocks numbered
+0, 1, 2 ... and a function ``_S_unit(_S_K, _S_pc)`` that runs from block
+``_S_pc`` until the next ``play`` (``_S_play`` stores the number of the block
+after it in the record ``_S_K`` and returns the new root instance) or the end
+(it returns None). The generated code touches no attribute of the record.
+
+Top-level variables are globals (they live in the Runtime's ``G``, which is
+snapshotted), so the whole continuation is that one number: ``_S_K`` is a
+small copyable record (:class:`script_addon.runtime.timeline.TopLevel`).
+
+Only what contains a ``play`` is lowered: ``if``, ``while``, ``for`` and
+blocks around plays become jumps between blocks; every other statement
+(a numeric loop over globals too) compiles exactly as before, to real
+Python code inside one block. A unit without a play compiles to one
+straight function, as before. The runaway guard is armed before every
+top-level statement and again when the top level resumes after a play.
+"""
+
+from __future__ import annotations
+
+import ast
+
+from . import nodes as N
+
+PC = "_S_pc"          # the block being run (a Python local of _S_unit)
+K = "_S_K"            # the continuation record (passed back to _S_play)
+
+
+def has_play(s) -> bool:
+    """Does statement ``s`` contain a ``play`` (at any depth)?"""
+    stack = [s]
+    while stack:
+        x = stack.pop()
+        t = type(x)
+        if t is N.Play:
+            return True
+        if t is N.Block:
+            stack.extend(x.body)
+        elif t is N.If:
+            stack.append(x.then)
+            if x.orelse is not None:
+                stack.append(x.orelse)
+        elif t is N.While or t is N.For:
+            stack.append(x.body)
+    return False
+
+
+def has_free_jump(s) -> bool:
+    """Does ``s`` contain a ``break``/``continue`` of an enclosing loop?"""
+    stack = [s]
+    while stack:
+        x = stack.pop()
+        t = type(x)
+        if t is N.Break or t is N.Continue:
+            return True
+        if t is N.Block:
+            stack.extend(x.body)
+        elif t is N.If:
+            stack.append(x.then)
+            if x.orelse is not None:
+                stack.append(x.orelse)
+    return False
+
+
+def _name(ident, store=False):
+    return ast.Name(id=ident, ctx=ast.Store() if store else ast.Load())
+
+
+def _loc(py, n):
+    py.lineno = py.end_lineno = n.line
+    py.col_offset = max(0, n.col - 1)
+    py.end_col_offset = py.col_offset + 1
+    return py
+
+
+class Lowering:
+    """Builds ``_S_unit`` from the top-level items of one unit, in text order.
+
+    ``comp`` is the :class:`~script_addon.lang.compiler.Compiler` (its
+    ``_stmt``, ``_test`` and ``_script_args`` compile the pieces, so names
+    are declared and checked in the same order as everywhere else)."""
+
+    def __init__(self, comp, scope):
+        self.comp = comp
+        self.scope = scope
+        self.blocks = [[]]
+        self.homes = [None]      # the statement each block belongs to (positions)
+        self.cur = 0
+        self.loops = []          # (break block, continue block) of lowered loops
+        self.plays = 0
+
+    # ------------------------------------------------------------ building
+    def emit(self, stmts):
+        self.blocks[self.cur].extend(stmts)
+
+    def _new(self, home):
+        self.blocks.append([])
+        self.homes.append(home)
+        return len(self.blocks) - 1
+
+    def _jump(self, block, n):
+        return [_loc(ast.Assign(targets=[_name(PC, True)], value=ast.Constant(block)), n),
+                _loc(ast.Continue(), n)]
+
+    def _arm(self, n):
+        call = ast.Call(func=_name("_S_arm"), args=[], keywords=[])
+        return _loc(ast.Expr(value=_loc(call, n)), n)
+
+    def _needs(self, s):
+        return has_play(s) or (bool(self.loops) and has_free_jump(s))
+
+    def item(self, s):
+        """One top-level statement (not a declaration)."""
+        arm = self._arm(s if s.line else N.Empty(1, 1))
+        if self._needs(s):
+            self.emit([arm])
+            self._lower(s)
+            return
+        stmts = self.comp._stmt(s, self.scope)
+        if stmts:
+            self.emit([arm] + stmts)
+
+    def _lower(self, s):
+        if not self._needs(s):
+            self.emit(self.comp._stmt(s, self.scope))
+            return
+        comp, scope = self.comp, self.scope
+        t = type(s)
+        if t is N.Play:
+            args = comp._script_args(s, scope)
+            after = self._new(s)
+            self.plays += 1
+            call = ast.Call(func=_name("_S_play"),
+                            args=[_name(K), ast.Constant(after), _name("s_" + s.name)] + args,
+                            keywords=[])
+            self.emit([_loc(ast.Return(value=_loc(call, s)), s)])
+            self.cur = after
+            self.emit([self._arm(s)])          # the budget restarts on resuming
+        elif t is N.Block:
+            for x in s.body:
+                self._lower(x)
+        elif t is N.If:
+            test = comp._test(s.cond, scope)
+            then_b, end_b = self._new(s.then), self._new(s)
+            else_b = self._new(s.orelse) if s.orelse is not None else end_b
+            self.emit([_loc(ast.If(test=test, body=self._jump(then_b, s.cond),
+                                   orelse=self._jump(else_b, s.cond)), s.cond)])
+            self.cur = then_b
+            self._lower(s.then)
+            self.emit(self._jump(end_b, s))
+            if s.orelse is not None:
+                self.cur = else_b
+                self._lower(s.orelse)
+                self.emit(self._jump(end_b, s))
+            self.cur = end_b
+        elif t is N.While:
+            self._loop(s, None, s.cond, None, s.body)
+        elif t is N.For:
+            self._loop(s, s.init, s.cond, s.step, s.body)
+        elif t is N.Break or t is N.Continue:
+            if not self.loops:       # the compiler says "break outside a loop"
+                self.emit(comp._stmt(s, scope))
+                return
+            brk, cont = self.loops[-1]
+            self.emit(self._jump(brk if t is N.Break else cont, s))
+        else:                        # pragma: no cover - _needs covers the rest
+            self.emit(comp._stmt(s, scope))
+
+    def _loop(self, s, init, cond, step, body):
+        comp, scope = self.comp, self.scope
+        if init is not None:
+            self.emit(comp._stmt(N.ExprStmt(init.line, init.col, init), scope))
+        # compiled in the compiler's order: condition, step, body
+        test = comp._test(cond, scope) if cond is not None else ast.Constant(True)
+        step_py = (comp._stmt(N.ExprStmt(step.line, step.col, step), scope)
+                   if step is not None else [])
+        cond_b, body_b = self._new(s), self._new(body)
+        step_b, end_b = self._new(s), self._new(s)
+        self.emit(self._jump(cond_b, s))
+        self.cur = cond_b
+        self.emit([_loc(ast.If(test=test, body=self._jump(body_b, s),
+                               orelse=self._jump(end_b, s)), s)])
+        self.cur = body_b
+        self.loops.append((end_b, step_b))
+        try:
+            self._lower(body)
+        finally:
+            self.loops.pop()
+        self.emit(self._jump(step_b, s))
+        self.cur = step_b
+        self.emit(step_py + self._jump(cond_b, s))
+        self.cur = end_b
+
+    # ------------------------------------------------------------ the function
+    def function(self, glob, at):
+        """The ``_S_unit(_S_K, _S_pc)`` FunctionDef; ``glob`` the globals it
+        assigns."""
+        head = [ast.Global(names=glob)] if glob else []
+        if self.plays == 0:
+            body = head + (self.blocks[0] or [ast.Pass()])
+        else:
+            self.emit([ast.Return(value=ast.Constant(None))])
+            loop = ast.While(test=ast.Constant(True),
+                             body=self._dispatch(0, len(self.blocks)), orelse=[])
+            body = head + [loop]
+        fn = ast.FunctionDef(name="_S_unit", args=ast.arguments(
+            posonlyargs=[], args=[ast.arg(arg=K), ast.arg(arg=PC)], vararg=None,
+            kwonlyargs=[],
+            kw_defaults=[], kwarg=None, defaults=[]), body=body, decorator_list=[],
+            returns=None)
+        return _loc(fn, at)
+
+    def _dispatch(self, lo, hi):
+        """Blocks lo..hi-1 as a balanced tree of ``if _S_pc < mid`` tests
+        (every block ends in a jump, a play's return or the final return)."""
+        if hi - lo == 1:
+            return self.blocks[lo] or [ast.Pass()]
+        mid = (lo + hi) // 2
+        test = ast.Compare(left=_name(PC), ops=[ast.Lt()], comparators=[ast.Constant(mid)])
+        node = ast.If(test=test, body=self._dispatch(lo, mid),
+                      orelse=self._dispatch(mid, hi))
+        home = next((h for h in self.homes[lo:hi] if h is not None and h.line), None)
+        return [_loc(node, home) if home is not None else node]
