@@ -5,6 +5,9 @@ Run from the repository root:  python benchmarks/lang.py
 Prints, measured in this run, the time of each workload in Script (compiled,
 runaway guard on) and in hand-written Python, and their ratio:
   * a numeric loop of 10^6 iterations (target <= 1.5x)
+  * the same loop at top level, over globals, alone and in a program that
+    plays after it (the top level lowered to a resumable state machine,
+    SPEC §6; target <= 1.5x against the same loop over Python module globals)
   * recursive fib(25) (target <= 1.5x)
   * 10,000 concurrent script instances for 100 cycles (target <= 2x)
 and the parse + compile time of a generated 10,000-line program (target < 1 s).
@@ -58,6 +61,19 @@ def fib_py(n):
     if n < 2.0:
         return n
     return fib_py(n - 1.0) + fib_py(n - 2.0)
+
+
+TOP_S = "real i, s;\ns = 0;\nfor (i = 0; i < 1000000; i++) s = s + i * 0.5;\n"
+TOP_PLAY_S = TOP_S + "script once() { stop; }\nplay once();\ns = s + 1;\n"
+TOP_PY = """
+def top():
+    global i, s
+    s = 0.0
+    i = 0.0
+    while i < 1000000.0:
+        s = s + i * 0.5
+        i += 1.0
+"""
 
 
 EVENTS_S = """
@@ -137,6 +153,18 @@ def main():
     t_s = best(guarded(fib_s, 25.0))
     t_p = best(lambda: fib_py(25.0))
     rows.append(("recursive fib(25)", t_s, t_p, 1.5))
+
+    def top_level(src):
+        top_rt = Runtime(out=lambda s: None)
+        top_rt.compile(src, "top.s")      # the symbols, once
+        unit = top_rt.compile(src, "top.s")
+        return lambda: (top_rt._install(unit), top_rt._exec_unit())
+
+    g = {}
+    exec(compile(TOP_PY, "top.py", "exec"), g)
+    t_p = best(g["top"])
+    rows.append(("top-level loop 10^6 (globals)", best(top_level(TOP_S)), t_p, 1.5))
+    rows.append(("  same, a play after it", best(top_level(TOP_PLAY_S)), t_p, 1.5))
 
     ev = Runtime(out=lambda s: None)
     ev.run_source(EVENTS_S, "events.s")
