@@ -126,7 +126,8 @@ class GRAPH_PT_script_track(bpy.types.Panel):
             box.operator("script_anim.track_revert", icon="LOOP_BACK")
 
         box = layout.box()
-        rows, before, after = mark_rows(track, keys, context.scene.frame_current)
+        rows, before, after = mark_rows(track, keys,
+                                        track.key_of(context.scene.frame_current))
         if not rows:
             box.label(text="No marks")
         if before:

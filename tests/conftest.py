@@ -133,3 +133,15 @@ def addon(addon_module, empty_scene):
         yield addon_module
     finally:
         addon_module.unregister()
+
+
+@pytest.fixture
+def keys_are_frames(addon):
+    """The scene starts at frame 0, so that a track key k sits at frame
+    ``frame_start + k == k`` in the Graph Editor (SPEC §6): for tests that
+    edit F-curves by keys; tests/test_fcurve_offset.py checks other starts."""
+    import bpy
+
+    scene = bpy.context.scene
+    scene.frame_start = scene.frame_current = 0
+    return addon

@@ -39,7 +39,8 @@ play s();
 ''')
 px = sess.rt.G["v_px"]
 fc = px.curve(0)
-fc.keyframe_points[1].co = (12.0, 5.0)              # a key moved
+assert px.frame_offset == 1.0                       # key k sits at frame 1 + k
+fc.keyframe_points[1].co = (13.0, 5.0)              # a key moved to 12 (frame 13)
 fc.update(); tick()
 tools.set_tcb(px, [20.0], tension=0.6, bias=-0.25)  # T and B of key 20
 k = px.curve(0).keyframe_points[3]                  # a handle set by hand
@@ -48,7 +49,8 @@ px.curve(0).update(); tick()
 bpy.context.scene.frame_set(16)
 bpy.ops.wm.save_as_mainfile(filepath=sys.argv[1])
 print(json.dumps({"marks": px.marks(), "manual": px.manual_keys, "values": values(px),
-                  "v": sess.rt.G["v_v"], "fcurve": [fc.evaluate(t) for t in FRAMES]}))
+                  "v": sess.rt.G["v_v"],
+                  "fcurve": [fc.evaluate(px.frame_of(t)) for t in FRAMES]}))
 """
 
 OPEN = PROLOGUE + """
@@ -56,7 +58,8 @@ bpy.ops.wm.open_mainfile(filepath=sys.argv[1])
 scene = bpy.context.scene
 px = FT.get_track(scene, "prog.s", "px", readonly=True)      # no program running
 out = {"marks": px.marks(), "manual": px.manual_keys, "values": values(px),
-       "fcurve": [px.curve(0).evaluate(t) for t in FRAMES], "edited": px.edited}
+       "fcurve": [px.curve(0).evaluate(px.frame_of(t)) for t in FRAMES],
+       "edited": px.edited, "frame0": px.frame_offset}
 addon.register()
 sess = S.run_text(bpy.data.texts["prog.s"], scene)            # the program again
 scene.frame_set(16)
@@ -82,6 +85,7 @@ def test_edits_survive_saving_and_reopening_in_a_fresh_process(tmp_path):
     opened = _python(OPEN, path)
     assert opened["marks"] == saved["marks"]          # bit for bit: T = 0.6 exactly
     assert opened["manual"] == [30.0] and opened["edited"]
+    assert opened["frame0"] == 1.0                    # key k still at frame 1 + k
     assert opened["values"] == saved["values"]
     assert opened["fcurve"] == saved["fcurve"]
     assert opened["run_marks"] == saved["marks"]

@@ -17,6 +17,9 @@ from script_addon.tracks import Track, spline_value
 from script_addon.tracks.vectorized import bezier_handles
 from test_fcurve_util import GraphEditor, keyframes, run, tick
 
+#: key k sits at frame k: the scene starts at 0 (conftest.keys_are_frames)
+pytestmark = pytest.mark.usefixtures("keys_are_frames")
+
 PROGRAM = """
 track px;
 tkinsert(px, 0, 0, 0, 0, 0);
@@ -39,7 +42,7 @@ def test_a_key_dragged_in_the_graph_editor_moves_its_mark(addon):
     sess = run(PROGRAM)
     px = sess.rt.G["v_px"]
     scene = bpy.context.scene
-    scene.frame_set(16)
+    scene.frame_set(15)
     ge = GraphEditor()
     ge.click(10, 4)
     assert tools.selected_keys(px) == [10.0]
@@ -61,12 +64,12 @@ def test_a_data_api_edit_is_seen_by_the_next_spline_call(addon):
     sess = run(PROGRAM)
     px = sess.rt.G["v_px"]
     scene = bpy.context.scene
-    scene.frame_set(13)
+    scene.frame_set(12)
     before = sess.rt.G["v_v"]
     fc = px.curve(0)
     fc.keyframe_points[2].co = (20.0, -3.0)          # as the Graph Editor does it
     fc.update()
-    scene.frame_set(14)                               # no depsgraph update between
+    scene.frame_set(13)                               # no depsgraph update between
     assert px.values_at(20.0)[0] == -3.0
     assert sess.rt.G["v_v"] == spline_value(Track("px", px.marks()), 13.0) != before
     # and the depsgraph route (an edit, then Blender's update, same frame)
@@ -97,7 +100,7 @@ def test_keys_added_and_deleted_in_the_graph_editor(addon):
     assert px.keys() == [0.0, 20.0, 25.0, 30.0]
     for fc in px.curves():                            # T, C, B keys went too
         assert keyframes(fc)[0][:, 0].tolist() == [0, 20, 25, 30]
-    bpy.context.scene.frame_set(12)
+    bpy.context.scene.frame_set(11)
     assert sess.rt.G["v_v"] == spline_value(Track("px", px.marks()), 11.0)
 
 
@@ -115,7 +118,7 @@ def test_a_handle_set_by_hand_leaves_tcb_mode(addon):
     right = tuple(fc.keyframe_points[2].handle_right)
     # spline() is the F-curve beside the manual key, the KB curve elsewhere
     scene = bpy.context.scene
-    scene.frame_set(26)
+    scene.frame_set(25)
     assert sess.rt.G["v_v"] == pytest.approx(fc.evaluate(25.0), abs=1e-6)
     assert sess.rt.G["v_v"] != pytest.approx(spline_value(px, 25.0), abs=1e-3)
     assert px.manual_spline(5.0) == spline_value(px, 5.0)
@@ -128,7 +131,7 @@ def test_a_handle_set_by_hand_leaves_tcb_mode(addon):
     # back to TCB
     tools.use_tcb(px, [20.0])
     assert px.manual_keys == [] and handles_are_tcb(px)
-    scene.frame_set(27)
+    scene.frame_set(26)
     assert sess.rt.G["v_v"] == spline_value(px, 26.0)
 
 
@@ -170,7 +173,7 @@ def test_an_edit_drops_the_checkpoints_after_the_edited_key(addon):
     sess = run(LONG)
     px = sess.rt.G["v_px"]
     scene = bpy.context.scene
-    scene.frame_set(101)                              # 101 cycles: t = 0 .. 100
+    scene.frame_set(100)                              # 101 cycles: t = 0 .. 100
     before = dict(sess.checkpoints)
     assert sorted(before) == [0, 20, 40, 60, 80, 100]
     fc = px.curve(0)
@@ -182,8 +185,8 @@ def test_an_edit_drops_the_checkpoints_after_the_edited_key(addon):
     # the same as a run from scratch with the edited track (the track is pinned)
     again = run(LONG)
     assert again.rt.G["v_px"].marks() == px.marks()
+    scene.frame_set(99)
     scene.frame_set(100)
-    scene.frame_set(101)
     assert again.rt.G["v_acc"] == edited
     expected = sum(spline_value(Track("px", px.marks()), float(t)) for t in range(101))
     assert edited == pytest.approx(expected, rel=1e-12)
@@ -204,7 +207,7 @@ def test_reading_ahead_drops_earlier_checkpoints(addon):
 def test_a_tk_query_while_playing_drops_all_but_the_first_checkpoint(addon):
     sess = run(LONG.replace("spline(px, t)", "tkget(px, 90, 0)"))
     scene = bpy.context.scene
-    scene.frame_set(101)
+    scene.frame_set(100)
     before = dict(sess.checkpoints)
     fc = sess.rt.G["v_px"].curve(0)
     fc.keyframe_points[9].co = (90.0, 3.0)

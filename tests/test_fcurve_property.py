@@ -29,6 +29,7 @@ from script_addon.bridge import fcurve_tracks as FT
 from script_addon.tracks import linear_array, spline_array, spline_curve
 from script_addon.tracks.vectorized import bezier_handles
 
+
 F32 = np.float32
 FLT_EPSILON = float(np.finfo(F32).eps)
 PROPERTY = settings(max_examples=120, deadline=None, derandomize=True, database=None,
@@ -38,6 +39,9 @@ PROPERTY = settings(max_examples=120, deadline=None, derandomize=True, database=
 @pytest.fixture(scope="module")
 def scene():
     bpy.ops.wm.read_factory_settings(use_empty=True)
+    # a detached track's key k sits at frame frame_start + k: start at 0, so
+    # that the F-curves are compared with the evaluators at the same numbers
+    bpy.context.scene.frame_start = 0
     return bpy.context.scene
 
 

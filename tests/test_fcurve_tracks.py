@@ -17,6 +17,9 @@ from script_addon.tracks import Track, accmotion_value, linear_value, spline_val
 from script_addon.tracks.vectorized import bezier_handles
 from test_fcurve_util import GraphEditor, keyframes, run, tick
 
+#: key k sits at frame k: the scene starts at 0 (conftest.keys_are_frames)
+pytestmark = pytest.mark.usefixtures("keys_are_frames")
+
 PROGRAM = """
 track px;
 tkinsert(px, 0, 0, 0, 0, 0);
@@ -186,7 +189,7 @@ def test_the_first_interpolating_builtin_sets_the_kind_and_it_is_saved(addon):
         script s() { v = accmotion(px, t) + spline(px, t); }
         play s();
     """)
-    bpy.context.scene.frame_set(3)
+    bpy.context.scene.frame_set(2)
     px = sess.rt.G["v_px"]
     assert px.kind == FT.ACCMOTION           # the first call; spline() did not change it
     assert FT.meta(bpy.context.scene, "prog.s", "px")["kind"] == FT.ACCMOTION

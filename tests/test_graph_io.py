@@ -11,6 +11,9 @@ from script_addon.bridge import track_tools as tools
 from script_addon.tracks import spline_value
 from test_fcurve_util import GraphEditor, keyframes, run, tick
 
+#: key k sits at frame k: the scene starts at 0 (conftest.keys_are_frames)
+pytestmark = pytest.mark.usefixtures("keys_are_frames")
+
 PROGRAM = """
 track px;
 real v;
@@ -34,7 +37,7 @@ def test_import_replaces_a_running_programs_track(addon, tmp_path):
     px = sess.rt.G["v_px"]
     assert px.marks() == [(0.0, (5.0,)), (4.0, (-1.0,)), (8.0, (2.0,))] and px.edited
     assert keyframes(px.curve(0))[0].tolist() == [[0, 5], [4, -1], [8, 2]]
-    bpy.context.scene.frame_set(4)
+    bpy.context.scene.frame_set(3)
     assert sess.rt.G["v_v"] == spline_value(px, 3.0)
 
 

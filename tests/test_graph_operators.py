@@ -14,6 +14,9 @@ from script_addon.tracks import Track, accmotion_value, linear_value, spline_val
 from script_addon.tracks.interp import spline_curve
 from test_fcurve_util import GraphEditor, keyframes, run, tick
 
+#: key k sits at frame k: the scene starts at 0 (conftest.keys_are_frames)
+pytestmark = pytest.mark.usefixtures("keys_are_frames")
+
 PROGRAM = """
 track px, py, pz;
 real x, y, z;

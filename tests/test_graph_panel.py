@@ -20,6 +20,9 @@ from script_addon.tracks import spline_value
 from script_addon.tracks.vectorized import bezier_handles
 from test_fcurve_util import GraphEditor, keyframes, run, tick
 
+#: key k sits at frame k: the scene starts at 0 (conftest.keys_are_frames)
+pytestmark = pytest.mark.usefixtures("keys_are_frames")
+
 ICONS = set(bpy.types.UILayout.bl_rna.functions["label"].parameters["icon"].enum_items.keys())
 
 PROGRAM = """
@@ -115,7 +118,7 @@ def test_the_panel_needs_a_track_curve(ge):
 def test_sliders_set_tcb_and_the_handles_follow(ge):
     px, sess = ge.px, ge.sess
     scene = bpy.context.scene
-    scene.frame_set(14)
+    scene.frame_set(13)
     before = sess.rt.G["v_v"]
     ge.click(10, 4)
     with ge.ctx() as ctx:

@@ -7,7 +7,15 @@ Where a track lives
     custom property of the scene, ``scene["script_tracks"][PROGRAM][TRACK]``,
     so their data path is ``["script_tracks"]["hello.s"]["px"]`` with array
     index *i* for mark value *i* (they resolve, so the Graph Editor shows them
-    as valid channels). Each mark is a keyframe: x = key, y = value.
+    as valid channels). Each mark is a keyframe: x = the frame where a
+    program started at the timeline's first frame reads the key, y = value.
+    That is ``frame0 + key`` (SPEC §6: cycle n is frame ``frame0 + n``, and a
+    script reads ``tkget(trk, t)`` with ``t == n``), so scrubbing to a key's
+    frame shows the object at that key's value; marks themselves, the
+    built-ins and ``.trk`` files keep track times. ``frame0`` is the program's
+    binding's (the scene's ``frame_start`` when it ran), saved with the track
+    as ``frame0``; F-curves saved without it (older files) have key k at
+    frame k and are moved when their program runs.
 
     Why the scene: the Graph Editor lists a scene's own animation whatever is
     selected ("Only Show Selected", on by default, filters objects only) and
@@ -20,8 +28,8 @@ What is saved with the .blend (``scene["script_track_data"][PROGRAM][TRACK]``)
     ``nvalues``, the exact double ``keys`` and ``values`` (F-curves store
     float32; a double is used only while its float32 rounding is what the
     F-curve holds, so ``tkget(px, 0.1, 0)`` stays exactly 0.1 while an edited
-    value is the F-curve's), ``manual`` (keys whose handles the user set) and
-    ``group``.
+    value is the F-curve's), ``manual`` (keys whose handles the user set),
+    ``frame0`` (the frame of key 0) and ``group``.
 
 Interpolation kinds
     The first interpolating built-in called on a track in a run sets its kind
@@ -419,8 +427,39 @@ class FCurveTrack(Track):
         self.reach = 0.0             # how far ahead of a cycle's t it was read
         self.queried = False         # a tk* query read it while playing
         self.read_in_top = False     # the program's top level read it
+        self._off = self._saved_offset(scene)   # frame of track time 0
         self._load(scene)
+        if factory is not None and float(factory.session.frame0) != self._off:
+            # the program runs with another frame0: its keyframes move along
+            self._off = float(factory.session.frame0)
+            if self._keys and not readonly:
+                self._store(scene)
         self._hold = factory is not None and self._edited
+
+    # ------------------------------------------------- track time and frames
+    def _saved_offset(self, scene):
+        data = meta(scene, self.prog, self.name)
+        if data is not None:
+            return float(data.get("frame0", 0.0))     # (older files: key k at k)
+        if self.factory is not None:
+            return float(self.factory.session.frame0)
+        binding = (scene.get("script_sessions") or {}).get(self.prog)
+        if binding is not None and "frame0" in binding:
+            return float(binding["frame0"])
+        return float(scene.frame_start)
+
+    @property
+    def frame_offset(self):
+        """The frame where track time 0 sits (the program's ``frame0``)."""
+        return self._off
+
+    def frame_of(self, key):
+        """The Graph Editor frame of track time ``key``."""
+        return float(key) + self._off
+
+    def key_of(self, frame):
+        """The track time of Graph Editor frame ``frame``."""
+        return float(frame) - self._off
 
     # ------------------------------------------------------------ basics
     @property
@@ -556,7 +595,7 @@ class FCurveTrack(Track):
             if keys[i] in self._manual or keys[i + 1] in self._manual:
                 fc = self.curve(0)
                 if fc is not None:
-                    return float(fc.evaluate(t))
+                    return float(fc.evaluate(t + self._off))
         return spline_value(self, t)
 
     def manual_mask(self, times):
@@ -579,7 +618,7 @@ class FCurveTrack(Track):
         keys, vals = self._keys, self._vals
         n = len(keys)
         nv = self.nvalues
-        x = np.asarray(keys, float)
+        x = np.asarray(keys, float) + self._off          # frames
         V = np.asarray(vals, float).reshape(n, nv) if n else np.zeros((0, nv))
         x32 = x.astype(F32)
         out = []
@@ -593,7 +632,9 @@ class FCurveTrack(Track):
                 ip[:] = IP_LINEAR
             elif n and nv and self._kind == SPLINE and i == 0:
                 ip[:] = IP_BEZIER
-                left, right = bezier_handles(self)
+                left, right = bezier_handles(self)          # (in track time)
+                left[:, 0] += self._off
+                right[:, 0] += self._off
                 for j, key in enumerate(keys):
                     m = self._manual.get(key)
                     if m is not None:
@@ -670,6 +711,7 @@ class FCurveTrack(Track):
         data["values"] = [float(v) for vs in self._vals for v in vs]
         data["manual"] = [float(x) for k, m in sorted(self._manual.items())
                           for x in (k, *m)]
+        data["frame0"] = self._off
 
     def set_edited(self, edited):
         """Pin (True) or unpin the track; saved at once."""
@@ -749,7 +791,7 @@ class FCurveTrack(Track):
         c0 = c0.sorted()
         x = c0.x
         old_keys, old_vals = self._keys, self._vals
-        old32 = np.asarray(old_keys, float).astype(F32)
+        old32 = (np.asarray(old_keys, float) + self._off).astype(F32)   # their frames
         if len(x) == len(old_keys):
             src = np.arange(len(x))          # the same keyframes, maybe moved
         else:                                # keys added or deleted: match frames
@@ -769,7 +811,7 @@ class FCurveTrack(Track):
         keys, vals, manual = [], [], {}
         for j, xj in enumerate(x.tolist()):
             o = int(src[j])
-            key = old_keys[o] if o >= 0 and float(old32[o]) == xj else xj
+            key = old_keys[o] if o >= 0 and float(old32[o]) == xj else xj - self._off
             row = []
             for i in range(nv):
                 if i == 0:

@@ -164,11 +164,12 @@ class Session:
             self.mirror = Mirror(self.key, scene)
         else:
             self.mirror.begin()
+        # frame0 first: the program's tracks place their keys by it
+        self.frame0 = scene.frame_start if self._frame0 is None else int(self._frame0)
         self.rt = self._make_runtime()
         self.error = None
         self.error_reported = False
         self.paused = False
-        self.frame0 = scene.frame_start if self._frame0 is None else int(self._frame0)
         self.done = self.high = 0
         self.length = None
         self.checkpoints.clear()

@@ -61,10 +61,11 @@ def active_track(context, readonly=False):
 
 
 def key_at(track, frame):
-    """The key of the mark whose keyframe is at ``frame`` (float32), or None."""
+    """The key of the mark whose keyframe is at ``frame`` (float32), or None
+    (a key k sits at frame ``track.frame_of(k)``)."""
     f = float(np.float32(frame))
     for key in track.keys():
-        if float(np.float32(key)) == f:
+        if float(np.float32(track.frame_of(key))) == f:
             return key
     return None
 
@@ -86,7 +87,7 @@ def selected_keys(track):
             kp.foreach_get(attr, s)
             sel |= s
         frames.update(co[0::2][sel].tolist())
-    return [k for k in track.keys() if float(np.float32(k)) in frames]
+    return [k for k in track.keys() if float(np.float32(track.frame_of(k))) in frames]
 
 
 def track_id(prog, name):
@@ -158,7 +159,7 @@ def sample(track, times, index=0):
         mask = track.manual_mask(times)
         if mask.any():                    # the F-curve itself beside manual keys
             fc = track.curve(0)
-            out[mask] = [fc.evaluate(t) for t in times[mask].tolist()]
+            out[mask] = [fc.evaluate(track.frame_of(t)) for t in times[mask].tolist()]
         return out
     if track.kind == FT.LINEAR:
         return linear_array(track, times, index)
@@ -179,11 +180,12 @@ def _marks(track):
 
 
 def insert_at(track, frame):
-    """Insert a mark at ``frame`` whose values keep the curve where it is: the
+    """Insert a mark at Graph Editor ``frame`` (track time
+    ``track.key_of(frame)``) whose values keep the curve where it is: the
     interpolated value (spline or linear), or for an accmotion track the
     position, velocity and acceleration of the motion there (which leaves the
     motion unchanged); tension, continuity and bias 0."""
-    key = float(frame)
+    key = track.key_of(frame)
     marks = _marks(track)
     if key in marks:
         raise TrackEditError(f"track '{track.name}' already has a mark at key {fmt_num(key)}")
@@ -352,7 +354,7 @@ def _times(track, scene, extend=False):
     keys = track.keys()
     lo, hi = keys[0], keys[-1]
     if extend:                        # accmotion goes on past its last mark
-        hi = max(hi + (hi - lo if hi > lo else 10.0), float(scene.frame_end))
+        hi = max(hi + (hi - lo if hi > lo else 10.0), track.key_of(scene.frame_end))
     if hi <= lo:
         hi = lo + 1.0
     count = min(MAX_SAMPLES, int((hi - lo) * SAMPLES_PER_FRAME) + 1)
@@ -400,7 +402,7 @@ def _write_derived(track, scene, index):
         fc = compat.new_fcurve(scene, FT.derived_path(track.prog, track.name, what),
                                index=0, group=group)
         n = len(times)
-        x = times.astype(np.float32)
+        x = (times + track.frame_offset).astype(np.float32)      # frames
         y = values.astype(np.float32)
         hl = np.column_stack([x, y]).astype(np.float32)
         c = FT.Curve(x, y, hl, hl.copy(), np.full(n, FT.FREE, np.int32),
