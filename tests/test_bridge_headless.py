@@ -18,7 +18,15 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
-from test_bridge_util import DATA, run_blender
+from test_bridge_util import DATA, PREAMBLE, run_blender
+
+
+def _preamble(code):
+    """``code`` after test_bridge_util's preamble (bpy, the add-on registered)."""
+    import textwrap
+    return PREAMBLE.format(tests=str(ROOT / "tests"), root=str(ROOT), addon=True) + \
+        textwrap.dedent(code)
+
 
 PROGRAM = """
 ldobj("arm");
@@ -226,3 +234,30 @@ def test_a_script_error_while_rendering_is_printed_once(tmp_path):
     assert rc == 1 and out == "hi\n"
     assert err.count("error:") == 1 and f"{prog}:3:" in err and "division by zero" in err
     assert "Traceback" not in err
+
+
+def test_blender_c_script_render_plays_the_same_timeline(tmp_path):
+    """``blender -b -c script FILE.s --render DIR``: the command of the enabled
+    extension (its bridge already registered) renders the program's frames
+    and prints its output once, in order."""
+    prog = tmp_path / "two.s"
+    prog.write_text('script a(real n) { print("a t=%g\\n", t); if (t == n) stop; }\n'
+                    'print("begin\\n");\nplay a(1);\nprint("between\\n");\n'
+                    'play a(0);\nprint("done\\n");\n')
+    out_dir = tmp_path / "out"
+    code = f"""
+    import importlib, os
+    command = importlib.import_module(ADDON.__name__ + ".script_addon.bridge.cli_command")
+    rc = command.execute([{str(prog)!r}, "--render", {str(out_dir)!r}])
+    print("RESULT", json.dumps([rc, sorted(os.listdir({str(out_dir)!r}))]))
+    """
+    proc = subprocess.run([sys.executable, "-c", _preamble(code)], cwd=str(ROOT),
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    lines = proc.stdout.splitlines()
+    result = json.loads([x for x in lines if x.startswith("RESULT ")][0][7:])
+    assert result == [0, ["frame_0001.png", "frame_0002.png", "frame_0003.png",
+                          "motion.json"]]
+    ours = [x for x in lines if not x.startswith(("RESULT", "script:")) and
+            ("t=" in x or x in ("begin", "between", "done"))]
+    assert ours == ["begin", "a t=0", "a t=1", "between", "a t=0", "done"], proc.stdout

@@ -145,9 +145,19 @@ def remove_handler(kind: str, function) -> None:
 _modules = _load(MODULES, __name__)
 
 
+_state = {"registered": False}
+
+
 def register() -> None:
     register_modules(_modules)
+    _state["registered"] = True
 
 
 def unregister() -> None:
+    _state["registered"] = False
     unregister_modules(_modules)
+
+
+def is_registered() -> bool:
+    """Is the bridge registered (by the extension, or by ``--render``)?"""
+    return _state["registered"]

@@ -226,7 +226,11 @@ def render_main(args, stdout, stderr):
         "path": list(args.path),
         "builtins": list(args.builtins),
     }
-    bridge.register()
+    # inside Blender (``blender -b -c script FILE.s --render DIR``) the
+    # extension has registered the bridge already
+    own = not bridge.is_registered()
+    if own:
+        bridge.register()
     try:
         # the session prints the program's output and its one error itself
         sess = S.run_file(path, scene, trusted=not args.untrusted, options=options,
@@ -278,4 +282,5 @@ def render_main(args, stdout, stderr):
         stderr.write(e.format() + "\n")
         return 1
     finally:
-        bridge.unregister()
+        if own:
+            bridge.unregister()
