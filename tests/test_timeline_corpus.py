@@ -162,10 +162,19 @@ def _check_program(name, source):
     scene.frame_start = scene.frame_current = 3
     sess = run_program(source, name=f"{name}.s")
     assert sess.error is None, sess.error
+    sess.checkpoint_every = 3
     f0 = scene.frame_start
     # forward, frame by frame: the state and the output so far
     for k in range(n):
         assert blender(sess, f0 + k) == states[k], (name, k)
+    # the checkpoints hold where the top level stands (past its first play)
+    assert any(top.pc > 0 for k in sess._keys for top in sess.checkpoints[k][0][1])
+    # so a backward seek into a later play restores one and runs at most
+    # checkpoint_every - 1 cycles
+    for k in (n - 2, n // 2, 1):
+        before = sess.cycles_run
+        assert blender(sess, f0 + k)[:3] == states[k][:3], (name, k)
+        assert sess.cycles_run - before <= sess.checkpoint_every - 1, (name, k)
     # past the end: the statements after the last play ran, once
     final = blender(sess, f0 + n + 4)
     assert (final[0], final[1], final[3]) == (final_ref[0], final_ref[1], output), name
