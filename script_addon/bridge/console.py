@@ -281,7 +281,7 @@ def banner(context):
              else "a console session of its own")
     _scrollback("Script, the animation language of Luiz Velho (MIT 1985).\n"
                 f"Statements run at the top level of {where}, one at a time;\n"
-                "play binds to the timeline. Type a statement and press Enter.", "OUTPUT")
+                "a play starts at frame_start. Type a statement and press Enter.", "OUTPUT")
     sc.prompt = PROMPT
     return {"FINISHED"}
 

@@ -156,9 +156,10 @@ class Session:
             scene.render.use_lock_interface = True
 
     def run(self, frame=None):
-        """Compile and run the program's top level, bind its plays and show
-        ``frame`` (default: the scene's current frame). True if the top level
-        ran without error (an error in a cycle pauses the session)."""
+        """Compile and run the program's top level up to its first play, bind
+        the program to the timeline and show ``frame`` (default: the scene's
+        current frame). True if the top level ran without error (an error in
+        a cycle pauses the session)."""
         scene = self.scene
         if self.mirror is None or self.mirror.scene_name != self.scene_name:
             self.mirror = Mirror(self.key, scene)
