@@ -310,7 +310,10 @@ class Session:
         return None if self.error is not None else self.length
 
     def invalidate(self, after=0):
-        """Forget checkpoints past ``after`` cycles (tracks or program edited)."""
+        """Forget checkpoints past ``after`` cycles (tracks or program edited);
+        the program may then end elsewhere."""
+        if self.length is not None and after < self.length:
+            self.length = None
         for k in [k for k in self._keys if k > after]:
             del self.checkpoints[k]
         self._keys = [k for k in self._keys if k <= after]
