@@ -240,6 +240,7 @@ def render_main(args, stdout, stderr):
         a, b = frame_range(args, scene, sess)
         if sess.error is not None:
             return 1
+        stdout.flush()                    # the program's output before Blender's log
         if scene.camera is None:
             span = (scene.frame_start, max(scene.frame_end, b))
             bounds = scene_bounds(sess, *span)
