@@ -290,3 +290,25 @@ def test_every_sample_is_one_timeline(addon, name):
     for f in (f0 + n // 2, f0, f0 + n - 1, f0 + n // 3):
         assert at(f)[:3] == states[f - f0][:3], (name, f)
     assert at(f0 + n + 5)[3] == final_ref[3]
+
+
+def test_the_render_range_is_the_programs_frames_or_the_scene_range(addon, monkeypatch):
+    """--render without --frames (bridge/headless.frame_range): the program's
+    own frames when it ends, the scene range when it is still playing after
+    the look-ahead, and 1..1 for a program without a play."""
+    import argparse
+
+    from script_addon.bridge import headless
+
+    args = argparse.Namespace(frames=None)
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end = 1, 250
+    monkeypatch.setattr(headless, "RENDER_LOOKAHEAD", 60)
+    states, _ = terminal(CORPUS["loop"])
+    sess = run_program(CORPUS["loop"], name="loop.s")
+    assert headless.frame_range(args, scene, sess) == (1, len(states))
+    forever = run_program('script s() { }\nplay s();\nprint("never\\n");\n', name="f.s")
+    assert headless.frame_range(args, scene, forever) == (1, 250)
+    assert forever.done == 61 and "never" not in forever.log
+    still = run_program('ldobj("arm");\nsetobj("arm", "px", 2);\n', name="still.s")
+    assert headless.frame_range(args, scene, still) == (1, 1)
