@@ -92,6 +92,7 @@ def make_runtime(args, out=None, err=None, stdin=None):
         "frames": frames,
         "display": args.display or os.environ.get("SCRIPT_DISPLAY") or "none",
         "output": args.output,
+        "output_granted": True,     # named by the user: an untrusted program may write it
         "set": parse_sets(args.set),
         "path": args.path,
     }

@@ -69,6 +69,10 @@ class ScriptRuntimeError(ScriptError):
     """An error raised while a program runs (division by zero, bad argument...)."""
 
 
+class AccessDenied(ScriptRuntimeError):
+    """An untrusted program asked for a file outside the folders it may use."""
+
+
 class ScriptTimeout(ScriptRuntimeError):
     """The runaway guard stopped an activation that ran past its time budget."""
 

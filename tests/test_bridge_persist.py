@@ -37,7 +37,10 @@ def _open(path):
     return bpy.context.scene
 
 
-def test_save_and_reopen_resumes_the_binding(addon, tmp_path):
+def test_save_and_reopen_resumes_the_binding(addon, tmp_path, monkeypatch):
+    # reopened untrusted (Auto Run is off): the data come from SCRIPT_PATH, the
+    # user's own setting, not from the folder saved in the file (SPEC §11)
+    monkeypatch.setenv("SCRIPT_PATH", str(DATA))
     scene = bpy.context.scene
     scene.frame_start = scene.frame_current = 3
     sess = run_program(PROGRAM)
@@ -83,8 +86,15 @@ def test_a_file_program_resumes_from_its_path(addon, tmp_path):
     scene.frame_set(5)
     path = tmp_path / "file.blend"
     bpy.ops.wm.save_as_mainfile(filepath=str(path))
-    scene = _open(path)
+    prefs = bpy.context.preferences.filepaths
+    old = prefs.use_scripts_auto_execute
+    prefs.use_scripts_auto_execute = True     # trusted: the saved data folder is searched
+    try:
+        scene = _open(path)
+    finally:
+        prefs.use_scripts_auto_execute = old
     (resumed,) = S.sessions_of(scene)
+    assert resumed.trusted
     assert resumed.path == str(prog) and resumed.error is None
     assert resumed.options["path"][0] == str(DATA)   # the binding's data search path
     assert bpy.data.objects["ball"].location.z == 4.0
@@ -136,3 +146,60 @@ def test_a_missing_program_does_not_break_loading(addon, tmp_path, capsys):
     assert "cannot resume 'gone.s'" in capsys.readouterr().out
     assert bpy.data.objects["ball"].location.x == 1.5    # the objects stay as saved
     del sess
+
+
+def _reopen_untrusted(path):
+    prefs = bpy.context.preferences.filepaths
+    old = prefs.use_scripts_auto_execute
+    prefs.use_scripts_auto_execute = False
+    try:
+        scene = _open(path)
+    finally:
+        prefs.use_scripts_auto_execute = old
+    (resumed,) = S.sessions_of(scene)
+    assert not resumed.trusted
+    return scene, resumed
+
+
+def test_untrusted_file_cannot_overwrite_or_read_the_users_files(addon, tmp_path):
+    """SPEC §11: a .blend opened with Auto Run off cannot write or read outside its
+    folder, not with tksave, not through the display output stored in the scene, not
+    through a data search path stored in the binding."""
+    proj = tmp_path / "proj"
+    proj.mkdir()
+    victim = tmp_path / "victim.txt"
+    victim.write_text("precious\n")
+    secret = tmp_path / "secret.trk"
+    secret.write_text("trk 1\n0 42\n")
+    cases = {
+        "save.s": f'track k;\ntkinsert(k, 0, 1);\nscript s() {{\n  on (t == 1) tksave(k, "{victim}");\n}}\n'
+                  'play s();\n',
+        "load.s": f'track k;\nscript s() {{\n  on (t == 1) tkload(k, "{secret}");\n}}\nplay s();\n',
+        "find.s": 'track k;\nscript s() {\n  on (t == 1) tkload(k, "secret");\n}\nplay s();\n',
+        "show.s": 'script s() {\n  on (t == 1) initdisplay();\n}\nplay s();\n',
+    }
+    for name, src in cases.items():
+        scene = bpy.context.scene
+        scene.script_anim.display = "REGIS" if name == "show.s" else "NONE"
+        scene.script_anim.output = str(victim) if name == "show.s" else ""
+        sess = run_program(src, name=name, trusted=False,
+                           options={"path": [str(tmp_path)]})  # saved: outside the .blend's folder
+        scene.frame_set(scene.frame_start + 3)
+        if name == "save.s":   # (the run's own --path lets it read; the scene's display
+            #                    settings apply when the file is reopened)
+            assert "untrusted program may not write" in sess.error.message, sess.error
+        path = proj / f"{name}.blend"
+        bpy.ops.wm.save_as_mainfile(filepath=str(path))
+        scene, resumed = _reopen_untrusted(path)
+        assert str(tmp_path) not in (resumed.options.get("path") or [])
+        # ... but the binding keeps it, for when the user trusts the file
+        assert dict(scene[S.PROP_SESSIONS])[name]["search_path"] == str(tmp_path)
+        err = resumed.error
+        assert err is not None, (name, list(resumed.log))
+        line = 1 + src.split("\n").index(next(x for x in src.split("\n") if "on (t" in x))
+        assert err.file == name and err.line == line, (name, err.format())
+        assert ("not found" if name == "find.s" else "untrusted program may not") in \
+            err.message, (name, err.format())
+        assert "42" not in err.format()
+        assert victim.read_text() == "precious\n"
+        bpy.ops.wm.read_homefile(use_empty=True)

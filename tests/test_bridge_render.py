@@ -10,11 +10,13 @@ rendering the animation there.
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 from PIL import Image
 
 import bpy
-from test_bridge_util import run_blender, run_program
+from test_bridge_util import DATA, run_blender, run_program
 
 PROGRAM = """
 ldobj("ball");
@@ -91,7 +93,9 @@ def test_saved_blend_renders_in_a_fresh_process(addon, tmp_path):
         bpy.ops.render.render(animation=True)               # what blender -b FILE -a does
         print("RESULT " + json.dumps({{"bound": bound, "seen": seen,
                                        "lock": bpy.context.scene.render.use_lock_interface}}))
-    """)
+    """, env={**os.environ, "SCRIPT_PATH": str(DATA)})
+    # (Auto Run is off there: the file is untrusted, and its saved data folder,
+    # outside the file's folder, is not searched; the farm's SCRIPT_PATH is)
     assert got["bound"] == ["prog.s"] and got["lock"]
     frames = [s for s in got["seen"] if s[0] in (1, 2, 3)][:3]
     assert frames == [[1, [-1.5, 0.0, 0.0]], [2, [0.0, 0.0, 0.0]], [3, [1.5, 0.0, 0.0]]]

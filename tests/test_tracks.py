@@ -1,4 +1,4 @@
-"""Track storage and the track built-ins (called directly with a fake runtime)."""
+"""Track storage and the track built-ins (called directly with a runtime)."""
 
 import os
 
@@ -7,29 +7,16 @@ import pytest
 from script_addon.builtins import tracks as bt
 from script_addon.builtins.registry import BUILTINS
 from script_addon.errors import DataFileError, ScriptRuntimeError
+from script_addon.runtime.interp import Runtime
 from script_addon.tracks import Track
-
-
-class FakeRuntime:
-    """The part of the Runtime the track built-ins use."""
-
-    def __init__(self, folder):
-        self.folder = str(folder)
-
-    def find_data(self, name, ext):
-        for cand in (name, name + ext):
-            path = os.path.join(self.folder, cand)
-            if os.path.isfile(path):
-                return path
-        raise ScriptRuntimeError(f"data file '{name}' not found")
-
-    def new_track(self, name):
-        return Track(name)
 
 
 @pytest.fixture
 def rt(tmp_path):
-    return FakeRuntime(tmp_path)
+    """A real runtime whose program lives in tmp_path."""
+    r = Runtime(out=lambda text: None)
+    r.current_dir = str(tmp_path)
+    return r
 
 
 def make(name="px", marks=((0, (1.0,)), (10, (3.0,)), (4, (2.0,)))):
@@ -245,7 +232,7 @@ def test_tksave_goes_to_the_programs_folder(rt, tmp_path, monkeypatch):
     prog.mkdir()
     (prog / "px.trk").write_text("trk 1\n0 99\n")       # stale file tkload finds first
     monkeypatch.chdir(tmp_path)
-    rt.folder = str(prog)
+    rt.current_dir = str(prog)
     rt.current_dir = str(prog)
     t = make()
     bt.tksave(rt, t, "px")

@@ -232,7 +232,8 @@ def test_without_preferences_the_defaults_apply(addon):
     assert ui_state.preferences() is ui_state.DEFAULT_PREFERENCES
     settings = ui_state.run_settings(bpy.context.scene)
     assert settings == {"trusted": True, "budget": 10.0,
-                        "options": {"display": "none", "output": None, "path": []}}
+                        "options": {"display": "none", "output": None, "path": [],
+                                    "output_granted": True}}
 
 
 def test_preferences_reach_the_programs(prefs, tmp_path):

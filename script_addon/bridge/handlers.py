@@ -19,6 +19,7 @@ import os
 import bpy
 from bpy.app.handlers import persistent
 
+from ..runtime.fileaccess import inside
 from . import add_handler, remove_handler, session as S
 
 
@@ -51,9 +52,11 @@ def autoexec_allowed(filepath):
     return True
 
 
-def _run_settings(scene, info):
+def _run_settings(scene, info, trusted=True):
     """The scene's and preferences' run settings, with the binding's own
-    data search path first (trust is decided by the caller)."""
+    data search path first (trust is decided by the caller). The saved path
+    and the scene's output come from the file: for an untrusted file, only
+    the saved folders inside the file's own folder are kept (SPEC §11)."""
     try:
         from . import ui_state
         kw = dict(ui_state.run_settings(scene))
@@ -61,6 +64,17 @@ def _run_settings(scene, info):
         kw = {}
     options = dict(kw.get("options") or {})
     saved = [p for p in str(info.get("search_path") or "").split(os.pathsep) if p]
+    if not trusted:
+        home = os.path.dirname(os.path.abspath(bpy.data.filepath)) if bpy.data.filepath \
+            else None
+        kept = [p for p in saved if home and inside(p, home)]
+        if kept != saved:
+            # the binding keeps what the file said, for when the file is trusted
+            options["saved_search_path"] = str(info.get("search_path") or "")
+            print(f"Script: this file is not trusted (Auto Run Python Scripts is off): "
+                  f"its data folders outside the file's folder are not searched: "
+                  f"{', '.join(p for p in saved if p not in kept)}")
+        saved = kept
     options["path"] = saved + [p for p in options.get("path") or () if p not in saved]
     kw["options"] = options
     kw.pop("trusted", None)
@@ -81,7 +95,7 @@ def resume_bindings(trusted=None):
             text = bpy.data.texts.get(info.get("text", "")) if info.get("text") else None
             frame0 = info.get("frame0")
             frame0 = int(frame0) if isinstance(frame0, (int, float)) else None
-            kw = _run_settings(scene, info)
+            kw = _run_settings(scene, info, trusted)
             kw.update(trusted=trusted, frame0=frame0)
             try:
                 if text is not None:

@@ -205,6 +205,7 @@ def render_main(args, stdout, stderr):
     options = {
         "display": args.display or os.environ.get("SCRIPT_DISPLAY") or "none",
         "output": args.output,
+        "output_granted": True,     # named by the user on the command line
         "set": parse_sets(args.set),
         "path": list(args.path),
         "builtins": list(args.builtins),

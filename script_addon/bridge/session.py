@@ -323,7 +323,9 @@ class Session:
         import os
         data[self.key] = {"text": self.text_name, "path": self.path,
                           "frame0": self.frame0, "bound": int(self.bound),
-                          "search_path": os.pathsep.join(self.options.get("path") or ())}
+                          "search_path": self.options.get("saved_search_path",
+                                                          os.pathsep.join(self.options.get("path")
+                                                                          or ()))}
         scene[PROP_SESSIONS] = data
 
     def _forget_binding(self):

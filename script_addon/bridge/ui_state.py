@@ -396,7 +396,11 @@ def run_settings(scene, context=None):
     kind = display_kind(scene, prefs)
     paths = [bpy.path.abspath(p.strip()) for p in (prefs.search_paths or "").split(os.pathsep)
              if p.strip()]
-    options = {"display": kind, "output": output_path(scene, kind), "path": paths}
+    # the default output (beside the .blend) is ours; a path stored in the
+    # scene is the file's, which an untrusted program may not write outside
+    # its folder (SPEC §11)
+    options = {"display": kind, "output": output_path(scene, kind), "path": paths,
+               "output_granted": not scene.script_anim.output}
     return {"trusted": bool(prefs.trusted), "budget": float(prefs.budget), "options": options}
 
 

@@ -60,7 +60,7 @@ def tkload(rt, trk, name):
          GROUP)
 def tksave(rt, trk, name):
     trk = as_track(trk)
-    return float(save_trk(trk, save_path(rt, name)))
+    return float(save_trk(trk, rt.files.check_write(save_path(rt, name))))
 
 
 @builtin("tkkey", "k", "Key of the first mark.", GROUP)

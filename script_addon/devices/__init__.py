@@ -24,13 +24,13 @@ from ..errors import ScriptRuntimeError
 from .base import Device
 from .null import NullDevice
 from .regis import RegisDevice
-from .vs100 import VS100Device
+from .vs100 import VS100Device, frame_path
 
 KINDS = ("regis", "vs100", "none")
 ENV = "SCRIPT_DISPLAY"
 
 __all__ = ["KINDS", "ENV", "Device", "NullDevice", "RegisDevice", "VS100Device",
-           "device_kind", "open_device", "open_display", "close_display"]
+           "device_kind", "output_root", "open_device", "open_display", "close_display"]
 
 
 def device_kind(options=None, environ=None) -> str:
@@ -50,13 +50,33 @@ def device_kind(options=None, environ=None) -> str:
     return k
 
 
-def open_device(kind, output=None, write=None) -> Device:
+def output_root(options):
+    """What the display that ``options`` choose writes: the ``.rgs`` file for
+    regis, the folder of the frame files for vs100, else None. (A user who
+    names it with ``--output`` lets an untrusted program write there.)"""
+    out = (options or {}).get("output")
+    if not out or out == "-":
+        return None
+    try:
+        kind = device_kind(options)
+    except ScriptRuntimeError:
+        return None
+    if kind == "regis":
+        return str(out)
+    if kind == "vs100":
+        return os.path.dirname(frame_path(out, 1)) or "."
+    return None
+
+
+def open_device(kind, output=None, write=None, check_write=None) -> Device:
     """Open a device. For regis, ``output`` None or ``"-"`` writes live through
-    ``write`` (default ``sys.stdout``); any other output is a file path."""
+    ``write`` (default ``sys.stdout``); any other output is a file path.
+    ``check_write(path)`` (the runtime's file rules) is asked before any file
+    is created or written, and raises when the program may not write there."""
     if kind == "none":
         return NullDevice()
     if kind == "vs100":
-        return VS100Device(output)
+        return VS100Device(output, check_write=check_write)
     if kind == "regis":
         if output in (None, "", "-"):
             if write is None:
@@ -64,6 +84,8 @@ def open_device(kind, output=None, write=None) -> Device:
                     sys.stdout.write(text)
                     sys.stdout.flush()
             return RegisDevice(write)
+        if check_write is not None:
+            check_write(output)
         try:
             fh = open(output, "w", encoding="ascii", newline="\n")
         except OSError as exc:
@@ -79,7 +101,9 @@ def open_display(rt) -> Device:
     options = getattr(rt, "options", None) or {}
     kind = device_kind(options)
     write = getattr(rt, "write", None)
-    dev = open_device(kind, options.get("output"), write)
+    files = getattr(rt, "files", None)
+    dev = open_device(kind, options.get("output"), write,
+                      check_write=files.check_write if files is not None else None)
     rt.display = dev
     return dev
 

@@ -129,12 +129,16 @@ class VS100Device(Device):
 
     kind = "vs100"
 
-    def __init__(self, output=None):
+    def __init__(self, output=None, check_write=None):
         super().__init__()
         self.output = output
+        self.check_write = check_write   # the runtime's file rules, or None
         self.raster = np.zeros((HEIGHT, WIDTH), dtype=bool)
         self.paths = []          # files written, in order
-        folder = os.path.dirname(frame_path(output, 1))
+        first = frame_path(output, 1)
+        if check_write is not None:
+            check_write(first)
+        folder = os.path.dirname(first)
         if folder:
             try:
                 os.makedirs(folder, exist_ok=True)
@@ -151,6 +155,8 @@ class VS100Device(Device):
 
     def _emit(self):
         path = frame_path(self.output, self.frames + 1)
+        if self.check_write is not None:
+            self.check_write(path)
         try:
             write_xbm(path, self.raster)
         except OSError as exc:

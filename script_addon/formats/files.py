@@ -3,7 +3,12 @@
 A ``.obj`` names ``.prm`` files and a ``.prm`` names a ``.shp`` file. A
 reference is looked for in the referencing file's folder first, then through
 the resolver the caller passes in (the runtime's ``find_data(name, ext)``,
-which searches the program's folder and ``SCRIPT_PATH``).
+which searches the program's folder and ``SCRIPT_PATH``). A resolver that has
+a ``check_read(path)`` method (the runtime's, see
+:mod:`script_addon.runtime.fileaccess`) is asked about every file found, also
+those next to the referencing file, and its refusal
+(:class:`~script_addon.errors.AccessDenied`) is passed on, never read as "not
+found".
 """
 
 from __future__ import annotations
@@ -45,18 +50,21 @@ def resolve(ref: str, ext: str, base_dir, resolver=None):
     raise :class:`~script_addon.errors.ScriptError` when it finds nothing.
     """
     names = [ref] if ref.endswith(ext) else [ref, ref + ext]
+    check = getattr(resolver, "check_read", None) or (lambda p: p)
     if os.path.isabs(ref):
         for name in names:
             if os.path.isfile(name):
-                return name
+                return check(name)
         return None
     for name in names:
         cand = os.path.join(base_dir or ".", name)
         if os.path.isfile(cand):
-            return cand
+            return check(cand)
     if resolver is not None:
         try:
             found = resolver(ref, ext)
+        except errors.AccessDenied:
+            raise
         except (errors.ScriptError, OSError):
             return None
         if found and os.path.isfile(found):

@@ -24,6 +24,7 @@ import os
 import re
 from dataclasses import dataclass, field
 
+from ..errors import AccessDenied
 from .files import read_text, resolve
 from .lexer import Reader, tokenize
 from .prm import PrimData, read_prm
@@ -243,7 +244,10 @@ class _Parser:
             if d.kind != "prim":
                 continue
             ftok = self.file_toks[d.name]
-            found = resolve(d.file, ".prm", base, self.resolver)
+            try:
+                found = resolve(d.file, ".prm", base, self.resolver)
+            except AccessDenied as e:
+                raise self.err(ftok, e.message) from None
             if found is None:
                 raise self.err(ftok, f"cannot find the primitive file '{d.file}' "
                                      f"(looked next to this file and in the "

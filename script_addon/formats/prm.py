@@ -14,6 +14,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 
+from ..errors import AccessDenied
 from .files import read_text, resolve
 from .lexer import Reader, token_lines, tokenize
 from .shp import ShapeData, read_shp
@@ -72,7 +73,10 @@ def parse_prm(text: str, path="<primitive>", resolver=None) -> PrimData:
 
     if shape_tok is None:
         raise rd.error((1, 1), "a primitive file needs a 'shape FILE.shp' line")
-    found = resolve(shape_tok.text, ".shp", os.path.dirname(str(path)), resolver)
+    try:
+        found = resolve(shape_tok.text, ".shp", os.path.dirname(str(path)), resolver)
+    except AccessDenied as e:
+        raise rd.error(shape_tok, e.message) from None
     if found is None:
         raise rd.error(shape_tok, f"cannot find the shape file '{shape_tok.text}' "
                                   f"(looked next to this file and in the Script "

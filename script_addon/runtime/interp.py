@@ -24,7 +24,9 @@ from ..errors import ScriptError, ScriptRuntimeError, ScriptTimeout, line_of
 from ..lang.compiler import Compiler, stack_depth
 from ..lang.parser import parse
 from ..lang.symbols import CONSTANTS, DEFAULTS, Symbols
+from ..devices import output_root
 from . import events
+from .fileaccess import FileAccess
 from .userlib import USER_BUILTINS, load_user_builtins
 from .watchdog import Watchdog
 
@@ -114,6 +116,9 @@ class Runtime:
         self.display = None
         self.track_factory = None
         self._pending_input = []
+        self.files = FileAccess(self)
+        if self.options.get("output_granted"):
+            self.files.grant_write(output_root(self.options))
         self.G = {"__builtins__": {}}
         self._bind_helpers()
         for b in self.builtins:
@@ -219,23 +224,11 @@ class Runtime:
                 dirs.append(Path(p))
         return dirs
 
-    def find_data(self, name, ext=""):
-        """Path of data file ``name`` (``ext`` added when it has no suffix)."""
-        candidates = [name]
-        if ext and not Path(name).suffix:
-            candidates = [name + ext, name]
-        for cand in candidates:
-            p = Path(cand)
-            if p.is_absolute():
-                if p.is_file():
-                    return p
-                continue
-            for d in self.search_dirs() + [Path.cwd()]:
-                q = d / p
-                if q.is_file():
-                    return q
-        where = ", ".join(str(d) for d in self.search_dirs()) or str(Path.cwd())
-        raise ScriptRuntimeError(f"data file '{candidates[0]}' not found (searched {where})")
+    @property
+    def find_data(self):
+        """The data finder: ``rt.find_data(name, ext)`` is the path of data file
+        ``name``; it applies the file rules of :mod:`.fileaccess`."""
+        return self.files
 
     @property
     def globals(self):

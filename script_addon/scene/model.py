@@ -24,7 +24,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..errors import ScriptRuntimeError
+from ..errors import AccessDenied, ScriptRuntimeError
 from ..formats import DEFAULT_COLOR, CompoundData, PrimData, read_obj, read_prm
 from .transforms import local_matrix, transform_points
 
@@ -327,6 +327,8 @@ class World:
         for e in exts:
             try:
                 path = finder(name, e)
+            except AccessDenied:
+                raise
             except ScriptRuntimeError:
                 continue
             if path and os.path.isfile(path):
