@@ -60,15 +60,6 @@ def active_track(context, readonly=False):
     return FT.track_of_fcurve(fc, scene, readonly=readonly)
 
 
-def key_at(track, frame):
-    """The key of the mark whose keyframe is at ``frame`` (float32), or None."""
-    f = float(np.float32(frame))
-    for key in track.keys():
-        if float(np.float32(key)) == f:
-            return key
-    return None
-
-
 def selected_keys(track):
     """Keys of the marks with a selected keyframe on any of the track's
     F-curves (control point or handle), in key order."""

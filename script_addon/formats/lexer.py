@@ -35,10 +35,6 @@ class Token:
     def value(self) -> float:
         return float(self.text)
 
-    @property
-    def end_col(self) -> int:
-        return self.col + len(self.text)
-
 
 def is_number(text: str) -> bool:
     return bool(_NUMBER.match(text))

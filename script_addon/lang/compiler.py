@@ -191,9 +191,6 @@ class Compiler:
         _fix_locations(module)
         return module
 
-    def _noop(self):
-        return ast.Pass()
-
     # ----------------------------------------------------------- declarations
     def _check_new_name(self, n, name, what):
         if name in CONSTANTS:

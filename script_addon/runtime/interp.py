@@ -311,7 +311,6 @@ class Runtime:
         depth = stack_depth()
         # the limit is relative to where Script code starts, so it holds as set
         sys.setrecursionlimit(depth + self.recursion_limit + 200)
-        self._rec_base = depth
         try:
             return fn(*args)
         except _Play:
@@ -368,13 +367,6 @@ class Runtime:
         finally:
             restore()
         return count
-
-    def cycle(self, root):
-        """One guarded activation cycle of ``root`` (Blender's frame handler)."""
-        def one():
-            self.watchdog.arm(self.budget)
-            events.activate(root)
-        self.call_guarded(one)
 
     def _install_signals(self):
         import threading

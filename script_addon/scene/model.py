@@ -72,10 +72,6 @@ class Node:
         self.shape = shape
         self.source = source
 
-    @property
-    def is_joint(self) -> bool:
-        return self.kind == JOINT
-
     def walk(self):
         """This node and all its descendants, parents before children."""
         stack = [self]
