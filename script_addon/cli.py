@@ -3,6 +3,12 @@
 Files are read and run in order in one session; no file, or ``-``, reads the
 program from standard input; on a terminal with no file it is an interactive
 prompt. Exit status: 0 success, 1 Script error, 2 usage error (SPEC §7).
+
+Owns the command line (``build_parser``), the terminal session and the
+prompt. ``--render`` is dispatched to ``bridge.headless`` (imported only
+then: it needs ``bpy``); the option values both parse live in
+:mod:`script_addon.options`, which headless uses, so headless never imports
+this module.
 """
 
 from __future__ import annotations
@@ -13,6 +19,9 @@ import sys
 from pathlib import Path
 
 from .errors import ScriptError, UsageError
+from .lang.parser import Incomplete
+from .options import parse_frames, run_options
+from .runtime.interp import DEFAULT_BUDGET, DEFAULT_RECURSION, Runtime
 from .runtime.userlib import USER_BUILTINS  # noqa: F401  (the auto-loaded module's name)
 
 
@@ -54,47 +63,11 @@ def build_parser():
     return p
 
 
-def parse_frames(text):
-    """``N`` -> (None, N); ``A:B`` -> (A, B)."""
-    if text is None:
-        return None, None
-    try:
-        if ":" in text:
-            a, b = text.split(":", 1)
-            a, b = int(a), int(b)
-            if b < a:
-                raise ValueError
-            return a, b
-        n = int(text)
-        if n < 0:
-            raise ValueError
-        return None, n
-    except ValueError:
-        raise UsageError(f"--frames takes N or A:B (whole numbers), not {text!r}") from None
-
-
-def parse_sets(items):
-    out = {}
-    for item in items:
-        if "=" not in item:
-            raise UsageError(f"--set takes NAME=VALUE, not {item!r}")
-        name, value = item.split("=", 1)
-        out[name.strip()] = value
-    return out
-
-
 def make_runtime(args, out=None, err=None, stdin=None):
-    from .runtime.interp import DEFAULT_BUDGET, DEFAULT_RECURSION, Runtime
     first, frames = parse_frames(args.frames)
     if first is not None and not args.render:
         raise UsageError("--frames A:B needs --render; use --frames N in the terminal")
-    options = {
-        "frames": frames,
-        "display": args.display or os.environ.get("SCRIPT_DISPLAY") or "none",
-        "output": args.output,
-        "set": parse_sets(args.set),
-        "path": args.path,
-    }
+    options = {"frames": frames, **run_options(args)}
     rt = Runtime(out=out, err=err, stdin=stdin, options=options,
                  trusted=not args.untrusted,
                  budget=DEFAULT_BUDGET if args.budget is None else args.budget,
@@ -107,7 +80,6 @@ def make_runtime(args, out=None, err=None, stdin=None):
 
 def repl(rt, stdin, stdout, stderr):
     """Interactive prompt: a statement at a time; errors do not end the session."""
-    from .lang.parser import Incomplete
     try:
         import readline  # noqa: F401  (line editing where available)
     except ImportError:
@@ -162,6 +134,9 @@ def main(argv=None, stdin=None, stdout=None, stderr=None):
     try:
         args = build_parser().parse_args(argv)
         if args.render:
+            # the one import inside a function: --render needs Blender's bpy
+            # module, an optional heavy dependency the terminal runs without;
+            # headless imports options, never this module (no cycle)
             from .bridge.headless import render_main
             return render_main(args, stdout, stderr)
         rt = make_runtime(args, out=stdout.write if stdout is not sys.stdout else None,

@@ -39,6 +39,9 @@ which Blender does not evaluate); ``hidden`` lists the objects not rendered.
 
 Exit status as the terminal interpreter: 0 success, 1 Script error (or a
 failed render), 2 usage error.
+
+Owns the ``--render`` mode only. It reads the option values through
+:mod:`script_addon.options` and must not import ``cli`` (cli dispatches here).
 """
 
 from __future__ import annotations
@@ -48,9 +51,12 @@ import math
 import os
 
 import bpy
+import numpy as np
 from mathutils import Vector
 
+from .. import bridge
 from ..errors import ScriptError, UsageError
+from ..options import parse_frames, run_options
 from . import session as S
 from .mirror import PROP_NAME
 
@@ -61,7 +67,6 @@ CAMERA_NAME = "Script Render Camera"
 
 def frame_range(args, scene):
     """(A, B) from ``--frames``; raises UsageError."""
-    from ..cli import parse_frames
     first, last = parse_frames(args.frames)
     if first is None and last is None:
         return scene.frame_start, scene.frame_end
@@ -122,7 +127,6 @@ def scene_bounds(sess, a, b):
     lo = [math.inf] * 3
     hi = [-math.inf] * 3
     world = sess.world
-    import numpy as np
     for f in range(a, b + 1):
         if not sess.seek(f, sync=False):
             return None
@@ -186,9 +190,6 @@ def _save_program_text(sess, scene):
 
 def render_main(args, stdout, stderr):
     """The ``--render`` mode of the terminal interpreter; returns the exit status."""
-    from .. import bridge
-    from ..cli import parse_sets
-
     if len(args.files) != 1 or args.files[0] == "-":
         raise UsageError("--render takes exactly one program file")
     path = os.path.abspath(args.files[0])
@@ -202,13 +203,7 @@ def render_main(args, stdout, stderr):
     setup_scene(scene, engine)
     a, b = frame_range(args, scene)
     os.makedirs(out_dir, exist_ok=True)
-    options = {
-        "display": args.display or os.environ.get("SCRIPT_DISPLAY") or "none",
-        "output": args.output,
-        "set": parse_sets(args.set),
-        "path": list(args.path),
-        "builtins": list(args.builtins),
-    }
+    options = {**run_options(args), "builtins": list(args.builtins)}
     bridge.register()
     try:
         sess = S.run_file(path, scene, trusted=not args.untrusted, options=options,
