@@ -86,14 +86,12 @@ def test_register_unregister_three_times_leaves_blender_as_it_was(addon_module, 
 def test_ui_families_register_what_they_add(addon):
     import bpy
 
-    from script_addon.bridge import cli_command, console, ui_state
+    from script_addon.bridge import cli_command, console, handlers, ui_state
     from script_addon.builtins import ui
 
     assert isinstance(bpy.context.scene.script_anim, ui_state.SCRIPT_ANIM_PG_settings)
-    assert ui_state.on_frame_change_post in bpy.app.handlers.frame_change_post
-    assert ui_state.on_depsgraph_update_post in bpy.app.handlers.depsgraph_update_post
-    for handler in (ui_state.on_frame_change_post, ui_state.on_depsgraph_update_post):
-        assert hasattr(handler, "_bpy_persistent"), handler   # @persistent
+    assert handlers.on_frame_change_post in bpy.app.handlers.frame_change_post
+    assert handlers.on_depsgraph_update in bpy.app.handlers.depsgraph_update_post
     assert sys.modules["console_script"] is console is sys.modules["_console_script"]
     assert cli_command.registered()
     assert ui.HOST is ui_state.blender_ui
@@ -103,6 +101,39 @@ def test_ui_families_register_what_they_add(addon):
     for name in ("TEXT_PT_script_run", "TEXT_PT_script_events", "TEXT_PT_script_controls",
                  "VIEW3D_PT_script_controls"):
         assert hasattr(bpy.types, name), name
+
+
+_HANDLER_KINDS = ("frame_change_pre", "frame_change_post", "depsgraph_update_post",
+                  "load_post", "undo_post", "redo_post")
+
+
+def _our_handlers():
+    import bpy
+
+    return {kind: [f for f in getattr(bpy.app.handlers, kind)
+                   if getattr(f, "__module__", "").startswith("script_addon.")]
+            for kind in _HANDLER_KINDS}
+
+
+def test_every_application_handler_is_the_handlers_modules_and_added_once(addon):
+    from script_addon.bridge import handlers
+
+    listed = _our_handlers()
+    assert listed == {kind: [h for k, h in handlers.HANDLERS if k == kind]
+                      for kind in _HANDLER_KINDS}
+    assert listed["undo_post"] == listed["redo_post"] == [handlers.on_undo]
+    for kind, functions in listed.items():
+        for handler in functions:
+            assert handler.__module__ == "script_addon.bridge.handlers", handler
+            assert hasattr(handler, "_bpy_persistent"), handler   # @persistent
+    handlers.register()                     # a second add changes nothing
+    assert _our_handlers() == listed
+    addon.unregister()
+    try:
+        assert _our_handlers() == {kind: [] for kind in _HANDLER_KINDS}
+    finally:
+        addon.register()
+    assert _our_handlers() == listed
 
 
 def test_addon_fixture_registers(addon):

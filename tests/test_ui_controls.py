@@ -10,9 +10,12 @@ import types
 import bpy
 import pytest
 
+from script_addon.bridge import handlers
 from script_addon.bridge import session as S
 from script_addon.bridge import ui_state
 from test_panel_text import Layout, draw, new_text, text_editor
+
+pytestmark = pytest.mark.bpy
 
 SPEED = """
 real s;
@@ -278,7 +281,7 @@ def test_values_changed_behind_the_panel_are_taken_over_after_undo(speed):
     scene.frame_set(4)
     item("speed")["value"] = 5.0              # as an undo step restores it: no update call
     assert ui_state.ui_of_session(speed).values["speed"] == [(0, 2.0)]
-    ui_state.on_undo()
+    handlers.on_undo()
     assert ui_state.ui_of_session(speed).values["speed"] == [(0, 2.0), (4, 5.0)]
     scene.frame_set(6)
     assert speed.rt.globals["s"] == 5.0

@@ -27,9 +27,9 @@ Registration protocol, shared with ``operators/`` and ``panels/``:
   already registered is undone before the error propagates, so a failed
   ``register()`` leaves Blender as it was.
 
-- Handlers go through :func:`add_handler` / :func:`remove_handler`, which
-  never add the same function twice and never fail when removing a handler
-  that is already gone. A handler that must survive loading a .blend file
+- Application handlers live in ``bridge/handlers.py`` alone and go through
+  :func:`add_handler` / :func:`remove_handler`, which never add the same
+  function twice and never fail when removing a handler that is already gone. A handler that must survive loading a .blend file
   (e.g. the frame-change handler) must be decorated with
   ``bpy.app.handlers.persistent``.
 """
@@ -42,7 +42,8 @@ import bpy
 
 #: Names of the bridge's family modules (``script_addon/bridge/NAME.py``),
 #: registered in this order by :func:`register`. Add one line per module.
-MODULES: tuple[str, ...] = ("handlers", "ui_state", "console", "cli_command", "fcurve_tracks")
+#: Application handlers are all in ``handlers`` (their order is written there).
+MODULES: tuple[str, ...] = ("handlers", "ui_state", "console", "cli_command")
 
 
 def _load(names, package):

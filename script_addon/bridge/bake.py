@@ -45,6 +45,7 @@ from ..errors import ScriptError
 from ..scene.transforms import local_matrix
 from . import camera as _camera
 from . import compat
+from . import session as S
 from .mirror import PROP_ADOPTED, PROP_BAKED
 
 GROUP = "Object Transforms"
@@ -468,7 +469,6 @@ def bake_session(session, frame_start=None, frame_end=None):
 def bake_scene(scene, frame_start=None, frame_end=None):
     """Bake every session bound to ``scene``. All are evaluated first, so a
     Script error in any of them leaves the scene as it was."""
-    from . import session as S
     sessions = [s for s in S.sessions_of(scene) if s.bound]
     if not sessions:
         raise BakeError("no Script program is bound to this scene's timeline")

@@ -31,6 +31,7 @@ import sys
 
 import bpy
 
+from ..builtins.registry import BUILTINS
 from ..errors import ScriptError
 from ..lang.parser import Incomplete, parse
 from . import camera as _camera
@@ -230,7 +231,6 @@ def candidates(sess, prefix):
         names |= set(sess.rt.builtins.names())
         names |= set(sess.rt.symbols.globals) | set(sess.rt.symbols.procs)
     else:
-        from ..builtins.registry import BUILTINS
         names |= set(BUILTINS.names())
     return sorted(n for n in names if n.startswith(prefix))
 

@@ -45,7 +45,8 @@ Edits flow back
     checkpoints from the first affected cycle are dropped). Refreshes happen
     at the start of every :meth:`Session.seek` (see :func:`before_seek`),
     after every depsgraph update that touched an Action or a Scene (a
-    Graph Editor edit) unless a modal transform is running, and after undo.
+    Graph Editor edit) unless a modal transform is running, and after undo
+    (those two from the handlers of :mod:`script_addon.bridge.handlers`).
     Between refreshes ``version`` is a plain counter: ``spline()`` stays O(1).
 
 Manual handles
@@ -76,12 +77,11 @@ from bisect import bisect_right
 
 import bpy
 import numpy as np
-from bpy.app.handlers import persistent
 
 from ..tracks.interp import spline_value
 from ..tracks.track import Track, norm_key
 from ..tracks.vectorized import bezier_handles
-from . import add_handler, compat, remove_handler
+from . import compat
 
 PROP_VALUES = "script_tracks"
 PROP_DATA = "script_track_data"
@@ -1122,7 +1122,7 @@ def track_of_fcurve(fc, scene, readonly=False):
 
 
 # --------------------------------------------------------------------------
-# Handlers
+# Modal edits (bridge/handlers.py takes edits in when none is running)
 
 
 _MODAL = ("TRANSFORM_OT", "GRAPH_OT", "ACTION_OT", "ANIM_OT", "transform.", "graph.")
@@ -1137,58 +1137,3 @@ def transforming():
             if op.bl_idname.startswith(_MODAL):
                 return True
     return False
-
-
-_reported = set()
-
-
-def _report(exc):
-    text = f"{type(exc).__name__}: {exc}"
-    if text not in _reported:
-        _reported.add(text)
-        print(f"Script: internal error while reading tracks: {text}")
-
-
-def _touches_animation(depsgraph):
-    for update in depsgraph.updates:
-        if isinstance(update.id, (bpy.types.Action, bpy.types.Scene)):
-            return True
-    return False
-
-
-@persistent
-def on_depsgraph_update(scene, depsgraph=None):
-    """A Graph Editor edit (or any change of an Action): take it in."""
-    try:
-        if depsgraph is not None and not _touches_animation(depsgraph):
-            return
-        if transforming():
-            return
-        from . import session as S
-        for sess in S.sessions_of(scene):
-            refresh_session(sess, reseek=True)
-    except Exception as exc:  # noqa: BLE001 - never raise into Blender
-        _report(exc)
-
-
-@persistent
-def on_undo(*_args):
-    """Undo and redo replace the F-curves: every running track refreshes."""
-    try:
-        from . import session as S
-        for sess in list(S.SESSIONS.values()):
-            refresh_session(sess, reseek=True)
-    except Exception as exc:  # noqa: BLE001
-        _report(exc)
-
-
-def register():
-    add_handler("depsgraph_update_post", on_depsgraph_update)
-    add_handler("undo_post", on_undo)
-    add_handler("redo_post", on_undo)
-
-
-def unregister():
-    remove_handler("depsgraph_update_post", on_depsgraph_update)
-    remove_handler("undo_post", on_undo)
-    remove_handler("redo_post", on_undo)

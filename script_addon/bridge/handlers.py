@@ -1,14 +1,36 @@
-"""Application handlers: the timeline drives the event tree; bindings reload.
+"""Application handlers: every ``bpy.app.handlers`` entry of the add-on, in one place.
 
-``frame_change_pre`` seeks every session bound to the scene to the new frame
-before Blender evaluates it (so renders see the scripts' state).
-``load_post`` forgets the sessions of the previous file and resumes the
-bindings saved in the new one, under the trust rules of SPEC §11: a program
-that runs because a file was opened is trusted only if Blender's Auto Run
-Python Scripts allows that file; a resumed binding keeps its ``frame0``.
-``undo_post`` / ``redo_post`` make every session find its objects again
-(undo replaces Blender's data, so cached references must not be used).
-All are ``@persistent`` and are added once; none raises into Blender.
+Owns which Blender events the add-on listens to and, when one event has
+several jobs, the order they run in. The jobs themselves live with the state
+they change (sessions, the mirror, controls, F-curve tracks); this module
+only dispatches. No other module adds an application handler
+(tests/test_architecture.py checks).
+
+``frame_change_pre``
+    seeks every session bound to the scene to the new frame before Blender
+    evaluates it (so renders see the scripts' state).
+``frame_change_post``
+    samples the locators (``bridge/ui_state``) and redraws the panels.
+``depsgraph_update_post``
+    1. locators that moved are recorded as control changes;
+    2. a Graph Editor edit (an update of an Action or a Scene, once no modal
+       transform runs) is taken into the running tracks
+       (``fcurve_tracks.refresh_session``).
+``undo_post`` / ``redo_post``
+    undo replaces Blender's data, so in this order:
+    1. every session finds its objects again (the mirror);
+    2. the controls take the stored values back (``ui_state``);
+    3. the tracks read their F-curves again, and changed ones rewind the
+       session (this seeks, so it comes after 1 and 2).
+``load_post``
+    forgets the sessions of the previous file and resumes the bindings saved
+    in the new one, under the trust rules of SPEC §11: a program that runs
+    because a file was opened is trusted only if Blender's Auto Run Python
+    Scripts allows that file; a resumed binding keeps its ``frame0``.
+
+All are ``@persistent`` and added once (:func:`register`), removed on
+unregister; none raises into Blender: each job of a handler runs on its own,
+and a failure is printed (repeated failures of the track refresh once).
 """
 
 from __future__ import annotations
@@ -19,7 +41,11 @@ import os
 import bpy
 from bpy.app.handlers import persistent
 
-from . import add_handler, remove_handler, session as S
+from . import add_handler, fcurve_tracks as FT, remove_handler, session as S, ui_state
+
+
+# --------------------------------------------------------------------------
+# Frame changes
 
 
 @persistent
@@ -31,6 +57,88 @@ def on_frame_change(scene, depsgraph=None):
             if not sess.paused:
                 sess.paused = True
                 print(f"Script: internal error while seeking: {type(e).__name__}: {e}")
+
+
+@persistent
+def on_frame_change_post(scene, depsgraph=None):
+    try:
+        ui_state.check_locators(scene)
+        ui_state.tag_redraw()
+    except Exception as e:  # noqa: BLE001 - never raise into Blender
+        print(f"Script: internal error in the panel update: {type(e).__name__}: {e}")
+
+
+# --------------------------------------------------------------------------
+# Depsgraph updates
+
+
+_reported = set()
+
+
+def _report_tracks(exc):
+    text = f"{type(exc).__name__}: {exc}"
+    if text not in _reported:
+        _reported.add(text)
+        print(f"Script: internal error while reading tracks: {text}")
+
+
+def _touches_animation(depsgraph):
+    for update in depsgraph.updates:
+        if isinstance(update.id, (bpy.types.Action, bpy.types.Scene)):
+            return True
+    return False
+
+
+@persistent
+def on_depsgraph_update(scene, depsgraph=None):
+    try:
+        if ui_state.check_locators(scene):
+            ui_state.tag_redraw()
+    except Exception as e:  # noqa: BLE001 - never raise into Blender
+        print(f"Script: internal error while reading locators: {type(e).__name__}: {e}")
+    try:
+        if depsgraph is not None and not _touches_animation(depsgraph):
+            return
+        if FT.transforming():
+            return
+        for sess in S.sessions_of(scene):
+            FT.refresh_session(sess, reseek=True)
+    except Exception as exc:  # noqa: BLE001 - never raise into Blender
+        _report_tracks(exc)
+
+
+# --------------------------------------------------------------------------
+# Undo and redo
+
+
+def _refresh_objects():
+    for sess in list(S.SESSIONS.values()):
+        try:
+            if sess.mirror is not None and sess.world is not None:
+                sess.mirror.refresh()
+                sess.mirror.sync(sess.world, full=True)
+                sess.mirror.prune()
+        except Exception as e:  # noqa: BLE001 - never raise into Blender
+            print(f"Script: cannot refresh '{sess.key}' after undo: {type(e).__name__}: {e}")
+
+
+@persistent
+def on_undo(*_args):
+    """Undo and redo: objects, then controls, then tracks (see the module docstring)."""
+    _refresh_objects()
+    try:
+        ui_state.resync_controls()
+    except Exception as e:  # noqa: BLE001
+        print(f"Script: internal error while restoring controls: {type(e).__name__}: {e}")
+    try:
+        for sess in list(S.SESSIONS.values()):
+            FT.refresh_session(sess, reseek=True)
+    except Exception as exc:  # noqa: BLE001
+        _report_tracks(exc)
+
+
+# --------------------------------------------------------------------------
+# Loading a file
 
 
 def autoexec_allowed(filepath):
@@ -55,7 +163,6 @@ def _run_settings(scene, info):
     """The scene's and preferences' run settings, with the binding's own
     data search path first (trust is decided by the caller)."""
     try:
-        from . import ui_state
         kw = dict(ui_state.run_settings(scene))
     except Exception:  # noqa: BLE001 - settings not registered: the defaults
         kw = {}
@@ -107,28 +214,25 @@ def on_load_post(*_args):
         print(f"Script: cannot resume the programs of this file: {type(e).__name__}: {e}")
 
 
-@persistent
-def on_undo(*_args):
-    for sess in list(S.SESSIONS.values()):
-        try:
-            if sess.mirror is not None and sess.world is not None:
-                sess.mirror.refresh()
-                sess.mirror.sync(sess.world, full=True)
-                sess.mirror.prune()
-        except Exception as e:  # noqa: BLE001 - never raise into Blender
-            print(f"Script: cannot refresh '{sess.key}' after undo: {type(e).__name__}: {e}")
+# --------------------------------------------------------------------------
+# Registration: (kind, handler) in the order they are added
+
+HANDLERS = (
+    ("frame_change_pre", on_frame_change),
+    ("frame_change_post", on_frame_change_post),
+    ("depsgraph_update_post", on_depsgraph_update),
+    ("load_post", on_load_post),
+    ("undo_post", on_undo),
+    ("redo_post", on_undo),
+)
 
 
 def register():
-    add_handler("frame_change_pre", on_frame_change)
-    add_handler("load_post", on_load_post)
-    add_handler("undo_post", on_undo)
-    add_handler("redo_post", on_undo)
+    for kind, handler in HANDLERS:
+        add_handler(kind, handler)
 
 
 def unregister():
-    remove_handler("frame_change_pre", on_frame_change)
-    remove_handler("load_post", on_load_post)
-    remove_handler("undo_post", on_undo)
-    remove_handler("redo_post", on_undo)
+    for kind, handler in reversed(HANDLERS):
+        remove_handler(kind, handler)
     S.clear()

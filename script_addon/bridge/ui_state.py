@@ -34,14 +34,13 @@ import tempfile
 import types
 
 import bpy
-from bpy.app.handlers import persistent
 from bpy.props import (CollectionProperty, EnumProperty, FloatProperty, PointerProperty,
                        StringProperty)
 from bpy.types import PropertyGroup
 
 from ..builtins import ui as pure_ui
 from ..errors import ScriptRuntimeError
-from . import add_handler, remove_handler, session as S
+from . import session as S
 
 DISPLAYS = (
     ("DEFAULT", "Default", "The display device chosen in the add-on preferences"),
@@ -426,50 +425,22 @@ def check_locators(scene=None):
     return moved
 
 
-@persistent
-def on_frame_change_post(scene, depsgraph=None):
-    try:
-        check_locators(scene)
-        tag_redraw()
-    except Exception as e:  # noqa: BLE001 - never raise into Blender
-        print(f"Script: internal error in the panel update: {type(e).__name__}: {e}")
-
-
-@persistent
-def on_depsgraph_update_post(scene, depsgraph=None):
-    try:
-        if check_locators(scene):
-            tag_redraw()
-    except Exception as e:  # noqa: BLE001
-        print(f"Script: internal error while reading locators: {type(e).__name__}: {e}")
-
-
-@persistent
-def on_undo(*_args):
-    try:
-        for sess in list(S.SESSIONS.values()):
-            ui = ui_of_session(sess)
-            if ui is not None:
-                ui.resync()
-        tag_redraw()
-    except Exception as e:  # noqa: BLE001
-        print(f"Script: internal error while restoring controls: {type(e).__name__}: {e}")
+def resync_controls():
+    """After an undo or redo: every session's controls take the stored values
+    back (changed ones become changes at the current frame)."""
+    for sess in list(S.SESSIONS.values()):
+        ui = ui_of_session(sess)
+        if ui is not None:
+            ui.resync()
+    tag_redraw()
 
 
 def register():
     bpy.types.Scene.script_anim = PointerProperty(type=SCRIPT_ANIM_PG_settings)
     pure_ui.HOST = blender_ui
-    add_handler("frame_change_post", on_frame_change_post)
-    add_handler("depsgraph_update_post", on_depsgraph_update_post)
-    add_handler("undo_post", on_undo)
-    add_handler("redo_post", on_undo)
 
 
 def unregister():
-    remove_handler("redo_post", on_undo)
-    remove_handler("undo_post", on_undo)
-    remove_handler("depsgraph_update_post", on_depsgraph_update_post)
-    remove_handler("frame_change_post", on_frame_change_post)
     if pure_ui.HOST is blender_ui:
         pure_ui.HOST = None
     if hasattr(bpy.types.Scene, "script_anim"):
