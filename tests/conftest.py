@@ -16,9 +16,17 @@ Fixtures:
     :data:`ADDON_NAME`, registered on a fresh empty scene; unregistered after
     the test. Returns the package module.
 
-Tests using ``empty_scene`` or ``addon``, and the tests of a module that
-imports ``bpy`` at its top, get the ``bpy`` marker, so
-``pytest -m "not bpy"`` runs the pure tests only.
+Markers: a test file that needs ``bpy`` for all its tests says so with
+``pytestmark = pytest.mark.bpy`` (tests/test_architecture.py checks that
+every file importing ``bpy`` at its top does); single tests that run bpy in
+a subprocess carry ``@pytest.mark.bpy``; tests using ``empty_scene`` or
+``addon`` get the marker here. ``pytest -m "not bpy"`` runs the pure tests
+only, and in an environment without ``bpy`` (tools/test.sh's ``.venv-pure``)
+the files marked ``bpy`` are not even imported.
+
+The repository root is the add-on package (it has an ``__init__.py`` that
+imports ``bpy``); a plugin registered here makes pytest collect it as a
+plain directory, so pytest never imports it (see ``_Layout``).
 
 One runtime: ``python -m pytest`` puts the repository root on ``sys.path``,
 so ``import script_addon`` works in tests. The add-on package contains the
@@ -37,6 +45,7 @@ add-on package.
 
 from __future__ import annotations
 
+import ast
 import importlib
 import importlib.abc
 import importlib.util
@@ -53,12 +62,61 @@ ADDON_NAME = "script_animation"
 _BPY_FIXTURES = {"empty_scene", "addon", "addon_module"}
 
 
+#: Whether this environment has Blender's bpy module (found, not imported).
+HAVE_BPY = importlib.util.find_spec("bpy") is not None
+
+
+class _Layout:
+    """Collection rules of this repository's layout (a plugin, so that they
+    also hold for the repository root, which no conftest below it governs)."""
+
+    def __init__(self):
+        self.not_collected = set()
+
+    @pytest.hookimpl(tryfirst=True)
+    def pytest_collect_directory(self, path, parent):
+        # The root __init__.py makes the repository a package (the add-on's);
+        # pytest would import it, and with it bpy, to look for setup_module,
+        # and put the folder above the repository on sys.path. It is not a
+        # test package: collect it as a plain directory.
+        if path == ROOT:
+            return pytest.Dir.from_parent(parent, path=path)
+        return None
+
+    def pytest_ignore_collect(self, collection_path, config):
+        # Without bpy, a test file marked bpy is not imported at all.
+        if HAVE_BPY or collection_path.suffix != ".py" or \
+                not collection_path.name.startswith("test_"):
+            return None
+        if _declares_bpy(collection_path):
+            self.not_collected.add(collection_path.name)
+            return True
+        return None
+
+    def pytest_terminal_summary(self, terminalreporter):
+        if self.not_collected:
+            terminalreporter.write_line(
+                f"bpy is not installed: {len(self.not_collected)} test files marked bpy "
+                "were not collected")
+
+
+def _declares_bpy(path):
+    """A module-level ``pytestmark`` naming ``pytest.mark.bpy`` (read with ast)."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and \
+                any(isinstance(t, ast.Name) and t.id == "pytestmark" for t in node.targets):
+            return "pytest.mark.bpy" in ast.unparse(node.value)
+    return False
+
+
+def pytest_configure(config):
+    config.pluginmanager.register(_Layout(), "script-for-blender-layout")
+
+
 def pytest_collection_modifyitems(config, items):
     for item in items:
-        module = getattr(item, "module", None)
-        uses_bpy_module = (module is not None and "bpy" in sys.modules
-                           and getattr(module, "bpy", None) is sys.modules["bpy"])
-        if uses_bpy_module or _BPY_FIXTURES.intersection(getattr(item, "fixturenames", ())):
+        if _BPY_FIXTURES.intersection(getattr(item, "fixturenames", ())):
             item.add_marker(pytest.mark.bpy)
 
 

@@ -18,6 +18,8 @@ from script_addon.bridge import session as S
 from script_addon.bridge.mirror import PROP_BAKED, PROP_NAME
 from test_bridge_util import run_blender, run_program, scene_dump
 
+pytestmark = pytest.mark.bpy
+
 PROGRAM = """
 ldobj("arm");
 ldobj("ball");

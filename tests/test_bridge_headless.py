@@ -20,6 +20,8 @@ import pytest
 from conftest import ROOT
 from test_bridge_util import DATA, run_blender
 
+pytestmark = pytest.mark.bpy   # every test renders in a bpy subprocess
+
 PROGRAM = """
 ldobj("arm");
 ldobj("ball");

@@ -16,6 +16,8 @@ import pytest
 from script_addon.bridge.mirror import PROP_NAME, PROP_PROGRAM
 from test_bridge_util import DATA, scene_dump
 
+pytestmark = pytest.mark.bpy
+
 
 def do_import(path):
     return bpy.ops.script_anim.import_object(filepath=str(path))

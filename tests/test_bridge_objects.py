@@ -18,6 +18,8 @@ import pytest
 from script_addon.bridge.mirror import MATERIAL, PROP_ADOPTED, PROP_NAME, PROP_PROGRAM
 from test_bridge_util import run_program, scene_dump
 
+pytestmark = pytest.mark.bpy
+
 
 def obj(sess, name):
     return sess.mirror.objects[sess.world.lookup(name).id]

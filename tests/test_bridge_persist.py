@@ -11,10 +11,13 @@ from __future__ import annotations
 import re
 
 import bpy
+import pytest
 
 from script_addon.bridge import session as S
 from script_addon.bridge.mirror import PROP_NAME
 from test_bridge_util import DATA, run_program, scene_dump, script_state
+
+pytestmark = pytest.mark.bpy
 
 PROGRAM = """
 track trk;

@@ -6,8 +6,11 @@ longer drives anything."""
 from __future__ import annotations
 
 import bpy
+import pytest
 
 from test_bridge_util import DATA, run_program
+
+pytestmark = pytest.mark.bpy
 
 MENUS = ("TOPBAR_MT_file_import", "TOPBAR_MT_file_export", "TEXT_MT_editor_menus",
          "TEXT_MT_text", "GRAPH_MT_key", "VIEW3D_MT_add")

@@ -14,7 +14,10 @@ import numpy as np
 from PIL import Image
 
 import bpy
+import pytest
 from test_bridge_util import run_blender, run_program
+
+pytestmark = pytest.mark.bpy
 
 PROGRAM = """
 ldobj("ball");

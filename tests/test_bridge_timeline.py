@@ -12,10 +12,13 @@ from __future__ import annotations
 import re
 
 import bpy
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from test_bridge_util import blender_state, run_program, script_state
+
+pytestmark = pytest.mark.bpy
 
 #: Exercises every kind of state: objects loaded, grouped, detached and
 #: deleted on the way, visibility and colour, child instances that start

@@ -6,9 +6,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-bpy = pytest.importorskip("bpy")
+import bpy
 from bpy_extras.object_utils import world_to_camera_view  # noqa: E402
 from mathutils import Vector  # noqa: E402
+
+pytestmark = pytest.mark.bpy
 
 DATA = Path(__file__).resolve().parent / "data"
 

@@ -12,6 +12,8 @@ from script_addon.bridge import console as C
 from script_addon.bridge import session as S
 from test_panel_text import Layout, new_text, text_editor
 
+pytestmark = pytest.mark.bpy
+
 
 @pytest.fixture
 def console(addon):

@@ -22,6 +22,8 @@ from PIL import Image
 
 from conftest import ROOT
 
+pytestmark = pytest.mark.bpy
+
 FRAMES = 6
 STEPS = ["regis", "vs100", "render", "mp4", "sheet"]
 #: A ReGIS frame: ESC P [digits] p ... ESC \  (SPEC §10)

@@ -1,11 +1,8 @@
-"""Viewing and display built-ins called from Script programs (end to end).
-
-Skipped until the runtime (script_addon.runtime.interp) exists.
-"""
+"""Viewing and display built-ins called from Script programs (end to end)."""
 
 import pytest
 
-interp = pytest.importorskip("script_addon.runtime.interp")
+from script_addon.runtime import interp
 
 import regis_reader as rr  # noqa: E402
 from script_addon.devices import close_display  # noqa: E402

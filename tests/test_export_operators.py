@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-bpy = pytest.importorskip("bpy")
+import bpy
 from mathutils import Matrix  # noqa: E402
 from PIL import Image  # noqa: E402
 
@@ -16,6 +16,8 @@ from script_addon.devices.regis import RegisDevice  # noqa: E402
 from script_addon.devices.vs100 import HEIGHT, WIDTH, draw_segments  # noqa: E402
 from script_addon.view.pipeline import Viewing  # noqa: E402
 from script_addon.view.wireframe import wireframe_segments  # noqa: E402
+
+pytestmark = pytest.mark.bpy
 
 CUBE_VERTS = np.array([(x, y, z) for z in (-1, 1) for y in (-1, 1) for x in (-1, 1)],
                       dtype=float)

@@ -6,9 +6,11 @@ from pathlib import Path
 
 import pytest
 
-bpy = pytest.importorskip("bpy")
+import bpy
 
 from script_addon.runtime.interp import Runtime  # noqa: E402
+
+pytestmark = pytest.mark.bpy
 
 DATA = Path(__file__).resolve().parent / "data"
 

@@ -7,12 +7,14 @@ import math
 import numpy as np
 import pytest
 
-bpy = pytest.importorskip("bpy")
+import bpy
 from bpy_extras.object_utils import world_to_camera_view  # noqa: E402
 from mathutils import Euler, Vector  # noqa: E402
 
 from script_addon.bridge import export as E  # noqa: E402
 from script_addon.errors import ScriptRuntimeError  # noqa: E402
+
+pytestmark = pytest.mark.bpy
 
 CAMERAS = [
     # lens, sensor fit, sensor w/h, shift, resolution, pixel aspect

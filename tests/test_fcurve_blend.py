@@ -12,7 +12,11 @@ import subprocess
 import sys
 import textwrap
 
+import pytest
+
 from conftest import ROOT
+
+pytestmark = pytest.mark.bpy   # runs bpy in fresh processes
 
 PROLOGUE = f"""
 import json, sys

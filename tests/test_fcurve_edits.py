@@ -17,6 +17,8 @@ from script_addon.tracks import Track, spline_value
 from script_addon.tracks.vectorized import bezier_handles
 from test_fcurve_util import GraphEditor, keyframes, run, tick
 
+pytestmark = pytest.mark.bpy
+
 PROGRAM = """
 track px;
 tkinsert(px, 0, 0, 0, 0, 0);

@@ -29,6 +29,8 @@ from script_addon.bridge import fcurve_tracks as FT
 from script_addon.tracks import linear_array, spline_array, spline_curve
 from script_addon.tracks.vectorized import bezier_handles
 
+pytestmark = pytest.mark.bpy
+
 F32 = np.float32
 FLT_EPSILON = float(np.finfo(F32).eps)
 PROPERTY = settings(max_examples=120, deadline=None, derandomize=True, database=None,

@@ -14,8 +14,11 @@ import contextlib
 
 import bpy
 import numpy as np
+import pytest
 
 from script_addon.bridge import session as S
+
+pytestmark = pytest.mark.bpy
 
 
 def run(source, name="prog.s", scene=None, **kw):

@@ -11,6 +11,8 @@ from script_addon.bridge import track_tools as tools
 from script_addon.tracks import spline_value
 from test_fcurve_util import GraphEditor, keyframes, run, tick
 
+pytestmark = pytest.mark.bpy
+
 PROGRAM = """
 track px;
 real v;

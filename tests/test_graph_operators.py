@@ -14,6 +14,8 @@ from script_addon.tracks import Track, accmotion_value, linear_value, spline_val
 from script_addon.tracks.interp import spline_curve
 from test_fcurve_util import GraphEditor, keyframes, run, tick
 
+pytestmark = pytest.mark.bpy
+
 PROGRAM = """
 track px, py, pz;
 real x, y, z;

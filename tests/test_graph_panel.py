@@ -20,6 +20,8 @@ from script_addon.tracks import spline_value
 from script_addon.tracks.vectorized import bezier_handles
 from test_fcurve_util import GraphEditor, keyframes, run, tick
 
+pytestmark = pytest.mark.bpy
+
 ICONS = set(bpy.types.UILayout.bl_rna.functions["label"].parameters["icon"].enum_items.keys())
 
 PROGRAM = """

@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-interp = pytest.importorskip("script_addon.runtime.interp")
+from script_addon.runtime import interp
 
 from script_addon.errors import ScriptError  # noqa: E402
 

@@ -18,6 +18,8 @@ import pytest
 from conftest import ROOT
 from script_addon.bridge import session as S
 
+pytestmark = pytest.mark.bpy
+
 
 # --------------------------------------------------------------- helpers
 ICONS = set(bpy.types.UILayout.bl_rna.functions["label"].parameters["icon"].enum_items.keys())

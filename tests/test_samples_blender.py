@@ -50,6 +50,8 @@ from conftest import ROOT
 from script_addon import cli
 from script_addon.bridge import session as S
 
+pytestmark = pytest.mark.bpy
+
 SAMPLES = ROOT / "samples"
 NAMES = ["ex1_bounce_rotate.s", "ex2_roll.s", "ex3_arm.s", "ex4_cycle.s",
          "ex5_keyframe.s", "ex6_bounce.s", "ex7_arm.s", "dm.s"]

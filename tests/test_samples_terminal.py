@@ -508,6 +508,7 @@ def test_dm_writes_vs100_frames(tmp_path, monkeypatch):
     assert not np.array_equal(bits[0], bits[3])
 
 
+@pytest.mark.bpy      # the demo also renders the frames with bpy
 def test_tools_demo_runs_dm_into_out(tmp_path):
     spec = importlib.util.spec_from_file_location("demo_tool", ROOT / "tools" / "demo.py")
     demo_tool = importlib.util.module_from_spec(spec)

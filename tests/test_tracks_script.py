@@ -4,7 +4,7 @@ import sys
 
 import pytest
 
-interp = pytest.importorskip("script_addon.runtime.interp")
+from script_addon.runtime import interp
 
 from script_addon.errors import DataFileError, ScriptError  # noqa: E402
 from script_addon.tracks import Track, spline_value  # noqa: E402

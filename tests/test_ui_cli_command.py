@@ -6,9 +6,12 @@ Blender's command table through its duplicate-id warning."""
 from __future__ import annotations
 
 import bpy
+import pytest
 
 from conftest import ROOT
 from script_addon.bridge import cli_command
+
+pytestmark = pytest.mark.bpy
 
 
 def test_runs_a_program_like_the_terminal_interpreter(addon, capsys):

@@ -4,11 +4,13 @@ our pipeline puts it (checked with Blender's own ``world_to_camera_view``)."""
 import numpy as np
 import pytest
 
-bpy = pytest.importorskip("bpy")
+import bpy
 from bpy_extras.object_utils import world_to_camera_view  # noqa: E402
 from mathutils import Matrix, Vector  # noqa: E402
 
 from script_addon.view.pipeline import Viewing  # noqa: E402
+
+pytestmark = pytest.mark.bpy
 
 
 def apply(scene, params):

@@ -1,14 +1,16 @@
 #!/usr/bin/env bash
 # Run the test suite: bash tools/test.sh [pytest arguments...]
-# Sets up .venv (see tools/_env.sh; VENV=... uses another environment).
-# With no arguments it runs, each in its own process so that one Blender
-# session's state never leaks into the next part:
-#   1. the pure tests (no bpy),
-#   2. the tests under the real bpy 5.0 module,
+# Sets up the environments with tools/_env.sh's ensure_venv (VENV=... uses
+# another main environment). With no arguments it runs, each in its own
+# process so that one Blender session's state never leaks into the next part:
+#   1. the pure tests in .venv-pure (requirements-pure.txt: no bpy at all,
+#      so a pure test that needed Blender would fail here),
+#   2. the tests under the real bpy 5.0 module (.venv, requirements.txt),
 #   3. the Action-API tests again under bpy 4.2 LTS (.venv-lts from
 #      requirements-lts.txt; SCRIPT_SKIP_LTS=1 skips this part).
-# With arguments it runs `python -m pytest -q ARGS` once. Exit status is the
-# first failing part's; "no tests collected" (pytest's 5) counts as a failure.
+# With arguments it runs `python -m pytest -q ARGS` once, in .venv. Exit
+# status is the first failing part's; "no tests collected" (pytest's 5)
+# counts as a failure.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/_env.sh"
 
@@ -29,24 +31,20 @@ if [ "$#" -gt 0 ]; then
     exit $?
 fi
 
-echo "== pure tests (no bpy)" >&2
-run "$PY" -m pytest -q -m "not bpy"
+PURE="$ROOT/.venv-pure"
+ensure_venv "$PURE" requirements-pure.txt
+if "$PURE/bin/python" -c 'import importlib.util, sys; sys.exit(importlib.util.find_spec("bpy") is None)'; then
+    echo "error: $PURE has bpy installed; the pure tests must run without it" >&2
+    exit 1
+fi
+echo "== pure tests (no bpy installed)" >&2
+run "$PURE/bin/python" -m pytest -q -p no:cacheprovider -m "not bpy"
 echo "== tests under bpy $("$PY" -c 'import importlib.metadata as m; print(m.version("bpy"))')" >&2
 run "$PY" -m pytest -q -m bpy
 
 if [ "${SCRIPT_SKIP_LTS:-0}" != "1" ]; then
     LTS="$ROOT/.venv-lts"
-    if [ ! -x "$LTS/bin/python" ]; then
-        echo "setup: creating $LTS with $PYTHON (Blender 4.2 LTS check)" >&2
-        "$PYTHON" -m venv "$LTS"
-    fi
-    stamp="$LTS/.script-for-blender-installed"
-    want="$(sha256sum requirements-lts.txt | cut -d' ' -f1)"
-    if [ "$(cat "$stamp" 2>/dev/null)" != "$want" ]; then
-        echo "setup: pip install -r requirements-lts.txt" >&2
-        "$LTS/bin/python" -m pip install --disable-pip-version-check --progress-bar off -r requirements-lts.txt
-        echo "$want" > "$stamp"
-    fi
+    ensure_venv "$LTS" requirements-lts.txt
     echo "== Action API tests under bpy 4.2 LTS" >&2
     run "$LTS/bin/python" -m pytest -q -p no:cacheprovider \
         tests/test_bridge_bake.py tests/test_bridge_timeline.py tests/test_bridge_objects.py \
