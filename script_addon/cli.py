@@ -127,6 +127,22 @@ def repl(rt, stdin, stdout, stderr):
     return 0
 
 
+def _render_main():
+    """``bridge.headless.render_main``, for ``--render``; UsageError without bpy.
+
+    The one import inside a function: --render needs Blender's bpy module, an
+    optional heavy dependency the terminal runs without. headless imports
+    ``options``, never this module, so there is no cycle."""
+    try:
+        from .bridge.headless import render_main
+    except ModuleNotFoundError as e:
+        if e.name not in ("bpy", "mathutils"):
+            raise
+        raise UsageError("--render needs Blender's bpy module, which this Python does not "
+                         "have (pip install bpy, or run blender -b -c script ...)") from None
+    return render_main
+
+
 def main(argv=None, stdin=None, stdout=None, stderr=None):
     stdin = stdin or sys.stdin
     stdout = stdout or sys.stdout
@@ -134,11 +150,7 @@ def main(argv=None, stdin=None, stdout=None, stderr=None):
     try:
         args = build_parser().parse_args(argv)
         if args.render:
-            # the one import inside a function: --render needs Blender's bpy
-            # module, an optional heavy dependency the terminal runs without;
-            # headless imports options, never this module (no cycle)
-            from .bridge.headless import render_main
-            return render_main(args, stdout, stderr)
+            return _render_main()(args, stdout, stderr)
         rt = make_runtime(args, out=stdout.write if stdout is not sys.stdout else None,
                           err=stderr.write, stdin=stdin)
     except UsageError as e:

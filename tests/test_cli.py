@@ -349,3 +349,24 @@ def test_interrupt_resets_at_the_next_play(tmp_path):
     os.kill(proc.pid, signal.SIGINT)
     rc, out, _ = _finish(proc)
     assert (rc, out) == (0, "second sees 0\n")
+
+
+def test_render_without_bpy_is_a_usage_error(tmp_path):
+    # a Python without Blender's bpy module (as .venv-pure is): --render says
+    # what it needs instead of a traceback; the terminal still runs
+    prog = tmp_path / "p.s"
+    prog.write_text('print("ran\\n");\n')
+    code = textwrap.dedent(f"""
+        import sys
+        sys.modules["bpy"] = None            # as if bpy were not installed
+        from script_addon.cli import main
+        print("render", main([{str(prog)!r}, "--render", {str(tmp_path / "out")!r}]))
+        print("plain", main([{str(prog)!r}]))
+    """)
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            cwd=Path(__file__).resolve().parent.parent, timeout=60)
+    assert "render 2" in result.stdout and "plain 0" in result.stdout, result.stderr
+    assert "ran" in result.stdout
+    assert "script: usage error: --render needs Blender's bpy module" in result.stderr
+    assert "Traceback" not in result.stderr
+    assert not (tmp_path / "out").exists()
