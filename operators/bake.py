@@ -14,6 +14,7 @@ from bpy.props import BoolProperty, IntProperty
 
 from ..script_addon.bridge import bake as _bake
 from ..script_addon.bridge import session as _session
+from .reporting import attempt
 
 
 class SCRIPT_ANIM_OT_bake(bpy.types.Operator):
@@ -44,13 +45,9 @@ class SCRIPT_ANIM_OT_bake(bpy.types.Operator):
             a, b = scene.frame_start, scene.frame_end
         else:
             a, b = self.frame_start, self.frame_end
-        try:
-            results = _bake.bake_scene(scene, a, b)
-        except _bake.BakeError as e:
-            self.report({"ERROR"}, str(e))
-            return {"CANCELLED"}
-        except Exception as e:  # noqa: BLE001 - never raise into Blender
-            self.report({"ERROR"}, f"bake failed: {type(e).__name__}: {e}")
+        ok, results = attempt(self, _bake.bake_scene, scene, a, b,
+                              user_errors=(_bake.BakeError,))
+        if not ok:
             return {"CANCELLED"}
         count = sum(len(r.objects) for r in results)
         self.report({"INFO"}, f"Baked {count} objects over frames {a}-{b}")

@@ -16,7 +16,7 @@ from bpy.props import BoolProperty, IntProperty, StringProperty
 from bpy_extras.io_utils import ExportHelper
 
 from ..script_addon.bridge import export as _export
-from ..script_addon.errors import ScriptError
+from .reporting import attempt
 
 
 class _ExportScript(ExportHelper):
@@ -67,14 +67,9 @@ class _ExportScript(ExportHelper):
         if not path:
             self.report({"ERROR"}, "Choose a file to export to")
             return {"CANCELLED"}
-        try:
-            dev = _export.export_scene(scene, self.kind, path, start, end,
-                                       backface=self.use_backface)
-        except ScriptError as exc:
-            self.report({"ERROR"}, exc.message)
-            return {"CANCELLED"}
-        except Exception as exc:  # noqa: BLE001 - never a traceback for the user
-            self.report({"ERROR"}, f"Export failed: {type(exc).__name__}: {exc}")
+        ok, dev = attempt(self, _export.export_scene, scene, self.kind, path, start, end,
+                          backface=self.use_backface)
+        if not ok:
             return {"CANCELLED"}
         where = path if self.kind == "regis" else \
             (dev.paths[0] + (" ..." if len(dev.paths) > 1 else "") if dev.paths else path)

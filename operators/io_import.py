@@ -29,6 +29,7 @@ from ..script_addon.bridge.mirror import PROP_NODE, PROP_PROGRAM, PROP_SHAPE, Mi
 from ..script_addon.errors import ScriptError
 from ..script_addon.formats import DEFAULT_COLOR, PrimData, read_shp
 from ..script_addon.scene.model import World
+from .reporting import attempt
 
 EXTENSIONS = (".obj", ".prm", ".shp")
 
@@ -100,13 +101,8 @@ class SCRIPT_ANIM_OT_import_object(bpy.types.Operator, ImportHelper):
 
     def execute(self, context):
         path = bpy.path.abspath(self.filepath)
-        try:
-            top = import_file(path, context.scene, context.view_layer)
-        except ScriptError as e:
-            self.report({"ERROR"}, e.format())
-            return {"CANCELLED"}
-        except Exception as e:  # noqa: BLE001 - never raise into Blender
-            self.report({"ERROR"}, f"cannot import {path}: {type(e).__name__}: {e}")
+        ok, top = attempt(self, import_file, path, context.scene, context.view_layer)
+        if not ok:
             return {"CANCELLED"}
         self.report({"INFO"}, f"Imported '{top.name}' from {os.path.basename(path)}")
         return {"FINISHED"}

@@ -15,7 +15,7 @@ from bpy.props import EnumProperty, StringProperty
 from bpy_extras.io_utils import ExportHelper, ImportHelper
 
 from ..script_addon.bridge import track_tools as tools
-from ..script_addon.errors import ScriptError
+from .reporting import attempt
 from .tracks import track_items
 
 
@@ -38,13 +38,9 @@ class SCRIPT_ANIM_OT_import_trk(bpy.types.Operator, ImportHelper):
         path = bpy.path.abspath(self.filepath)
         name = self.track_name or os.path.splitext(os.path.basename(path))[0]
         prog = self.program or tools.default_program(context)
-        try:
-            track = tools.import_trk(context.scene, path, prog, name)
-        except (ScriptError, tools.TrackEditError) as e:
-            self.report({"ERROR"}, str(e))
-            return {"CANCELLED"}
-        except Exception as e:  # noqa: BLE001 - never raise into Blender
-            self.report({"ERROR"}, f"{self.bl_label}: internal error: {type(e).__name__}: {e}")
+        ok, track = attempt(self, tools.import_trk, context.scene, path, prog, name,
+                            user_errors=(tools.TrackEditError,))
+        if not ok:
             return {"CANCELLED"}
         self.report({"INFO"}, f"Imported {len(track)} marks into track '{name}' ({prog})")
         return {"FINISHED"}
@@ -76,14 +72,10 @@ class SCRIPT_ANIM_OT_export_trk(bpy.types.Operator, ExportHelper):
 
     def execute(self, context):
         path = bpy.path.abspath(self.filepath)
-        try:
-            track = tools.track_by_id(context.scene, self.track)
-            n = tools.export_trk(track, path)
-        except (ScriptError, tools.TrackEditError) as e:
-            self.report({"ERROR"}, str(e))
-            return {"CANCELLED"}
-        except Exception as e:  # noqa: BLE001 - never raise into Blender
-            self.report({"ERROR"}, f"{self.bl_label}: internal error: {type(e).__name__}: {e}")
+        ok, n = attempt(self, lambda: tools.export_trk(
+            tools.track_by_id(context.scene, self.track), path),
+            user_errors=(tools.TrackEditError,))
+        if not ok:
             return {"CANCELLED"}
         self.report({"INFO"}, f"Wrote {n} marks to {os.path.basename(path)}")
         return {"FINISHED"}

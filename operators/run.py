@@ -19,6 +19,7 @@ from bpy.types import Operator
 
 from ..script_addon.bridge import session as S
 from ..script_addon.bridge import ui_state
+from .reporting import attempt
 
 
 def text_of(context, name=""):
@@ -82,10 +83,9 @@ class SCRIPT_ANIM_OT_run_text(Operator):
             self.report({"ERROR"}, "No text to run: open a Script program in the Text Editor")
             return {"CANCELLED"}
         scene = context.scene
-        try:
-            sess = S.run_text(text, scene, **ui_state.run_settings(scene, context))
-        except Exception as e:  # noqa: BLE001 - never raise into Blender
-            self.report({"ERROR"}, f"Script: internal error: {type(e).__name__}: {e}")
+        ok, sess = attempt(self, lambda: S.run_text(text, scene,
+                                                    **ui_state.run_settings(scene, context)))
+        if not ok:
             return {"CANCELLED"}
         ui_state.tag_redraw()
         if sess.error is not None:
@@ -148,10 +148,8 @@ class SCRIPT_ANIM_OT_reset(Operator):
         if sess is None:
             self.report({"WARNING"}, "This text has not been run")
             return {"CANCELLED"}
-        try:
-            sess.reset()
-        except Exception as e:  # noqa: BLE001
-            self.report({"ERROR"}, f"Script: internal error: {type(e).__name__}: {e}")
+        ok, _ = attempt(self, sess.reset)
+        if not ok:
             return {"CANCELLED"}
         ui_state.tag_redraw()
         return {"FINISHED"}

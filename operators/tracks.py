@@ -13,7 +13,7 @@ import bpy
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty
 
 from ..script_addon.bridge import track_tools as tools
-from ..script_addon.errors import ScriptError
+from .reporting import attempt
 
 _ITEMS = []      # Blender needs the strings of dynamic enum items kept alive
 
@@ -48,13 +48,9 @@ class _TrackOperator:
         if track is None:
             self.report({"ERROR"}, "the active F-curve is not a Script track")
             return {"CANCELLED"}
-        try:
-            message = self.run(context, track)
-        except (tools.TrackEditError, ScriptError) as e:
-            self.report({"ERROR"}, str(e))
-            return {"CANCELLED"}
-        except Exception as e:  # noqa: BLE001 - never raise into Blender
-            self.report({"ERROR"}, f"{self.bl_label}: internal error: {type(e).__name__}: {e}")
+        ok, message = attempt(self, self.run, context, track,
+                              user_errors=(tools.TrackEditError,))
+        if not ok:
             return {"CANCELLED"}
         if message:
             self.report({"INFO"}, message)
@@ -202,15 +198,14 @@ class SCRIPT_ANIM_OT_track_path(bpy.types.Operator):
 
     def execute(self, context):
         scene = context.scene
-        try:
+
+        def make_path():
             axes = [(tools.track_by_id(scene, getattr(self, a)), getattr(self, a + "_index"))
                     for a in "xyz"]
-            obj = tools.show_path(scene, axes)
-        except (tools.TrackEditError, ScriptError) as e:
-            self.report({"ERROR"}, str(e))
-            return {"CANCELLED"}
-        except Exception as e:  # noqa: BLE001 - never raise into Blender
-            self.report({"ERROR"}, f"{self.bl_label}: internal error: {type(e).__name__}: {e}")
+            return tools.show_path(scene, axes)
+
+        ok, obj = attempt(self, make_path, user_errors=(tools.TrackEditError,))
+        if not ok:
             return {"CANCELLED"}
         self.report({"INFO"}, f"Made the path '{obj.name}'")
         return {"FINISHED"}
