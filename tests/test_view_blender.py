@@ -1,33 +1,27 @@
-"""The Blender camera made from ``blender_camera_params()`` sees every point where
-our pipeline puts it (checked with Blender's own ``world_to_camera_view``)."""
+"""The Blender camera made from ``blender_camera_params()`` by the bridge's
+``camera.apply_params`` sees every point where our pipeline puts it (checked
+with Blender's own ``world_to_camera_view``)."""
 
 import numpy as np
 import pytest
 
 import bpy
 from bpy_extras.object_utils import world_to_camera_view  # noqa: E402
-from mathutils import Matrix, Vector  # noqa: E402
+from mathutils import Vector  # noqa: E402
 
+from script_addon.bridge.camera import apply_params  # noqa: E402
 from script_addon.view.pipeline import Viewing  # noqa: E402
 
 pytestmark = pytest.mark.bpy
 
 
 def apply(scene, params):
+    """A new camera object set up by the bridge's own ``camera.apply_params``."""
     cam = bpy.data.cameras.new("ScriptCam")
     obj = bpy.data.objects.new("ScriptCam", cam)
     scene.collection.objects.link(obj)
-    obj.matrix_world = Matrix(params["matrix_world"])
-    cam.type = params["type"]
-    cam.sensor_fit = params["sensor_fit"]
-    cam.sensor_width = params["sensor_width"]
-    cam.angle = params["angle"]
-    cam.shift_x, cam.shift_y = params["shift_x"], params["shift_y"]
-    cam.clip_start, cam.clip_end = params["clip_start"], params["clip_end"]
-    r = scene.render
-    r.resolution_x, r.resolution_y = params["resolution_x"], params["resolution_y"]
-    r.resolution_percentage = 100
-    r.pixel_aspect_x, r.pixel_aspect_y = params["pixel_aspect_x"], params["pixel_aspect_y"]
+    scene.render.resolution_percentage = 100
+    apply_params(obj, scene, params)
     bpy.context.view_layer.update()
     return scene, obj
 
