@@ -11,7 +11,7 @@ import pytest
 
 from script_addon.errors import ScriptRuntimeError
 from script_addon.runtime.interp import Runtime
-from script_addon.runtime.printf import format_c
+from script_addon.builtins.printf import format_c
 
 _libc = ctypes.CDLL(ctypes.util.find_library("c") or None)
 _libc.snprintf.restype = ctypes.c_int

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import subprocess
 
-from ..runtime.printf import format_c
+from .printf import format_c
 from .registry import alias, builtin
 
 

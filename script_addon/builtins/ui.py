@@ -31,7 +31,7 @@ import sys
 from dataclasses import dataclass
 
 from ..errors import ScriptRuntimeError
-from ..runtime.printf import format_c
+from .printf import format_c
 from .registry import builtin
 
 GROUP = "ui"

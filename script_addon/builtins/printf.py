@@ -8,6 +8,11 @@ C's rules for ``#``, signs and precision (Python's own ``%`` differs there).
 Parsed formats are cached, so a ``print`` in a loop does not parse its format
 again. As in C, arguments beyond those the format uses are ignored; too few is
 an error.
+
+Owns the C format language only, at the floor of the built-ins (``io``'s
+``print``, ``ui``'s prompts use it): it imports nothing of the package but
+``errors`` and registers no built-in; it must not import the runtime, which
+sits above the built-ins.
 """
 
 from __future__ import annotations
