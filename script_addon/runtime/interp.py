@@ -21,6 +21,7 @@ from pathlib import Path
 from .. import builtins as _builtins_pkg  # noqa: F401  (registers the built-ins)
 from ..builtins.registry import BUILTINS
 from ..errors import ScriptError, ScriptRuntimeError, ScriptTimeout, line_of
+from ..lang import names
 from ..lang.compiler import Compiler, stack_depth
 from ..lang.parser import parse
 from ..lang.symbols import CONSTANTS, DEFAULTS, Symbols
@@ -128,7 +129,7 @@ class Runtime:
                  _S_kill=events.Instance.kill)
 
     def _bind(self, b):
-        self.G["b_" + b.name] = types.MethodType(b.fn, self) if b.rt else b.fn
+        self.G[names.builtin(b.name)] = types.MethodType(b.fn, self) if b.rt else b.fn
 
     def add_builtin(self, b):
         """Add a session-only built-in (user Python built-ins, the UI layer)."""
@@ -241,7 +242,7 @@ class Runtime:
     def globals(self):
         """Script globals by Script name."""
         G = self.G
-        return {n: G.get("v_" + n) for n in self.symbols.globals}
+        return {n: G.get(names.var(n)) for n in self.symbols.globals}
 
     # ------------------------------------------------------------- running
     def compile(self, text, filename="<input>", line_offset=0):
@@ -416,10 +417,11 @@ class Runtime:
 
     def _context(self, frames):
         for frame, code, _ in reversed(frames):
-            if code.co_name.startswith("_S_act_"):
-                t = frame.f_locals.get("v_t")
+            script = names.script_of_activation(code.co_name)
+            if script is not None:
+                t = frame.f_locals.get(names.var("t"))
                 tt = f", t={t:g}" if isinstance(t, float) else ""
-                return f"in script {code.co_name[7:]}{tt}"
+                return f"in script {script}{tt}"
         return None
 
     def _locate(self, err, exc):
