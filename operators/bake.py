@@ -5,6 +5,9 @@ by default), then writes what the scripts set as ordinary keyframes and
 detaches the programs from the timeline, so the .blend renders the same
 without the add-on. A Script error during the evaluation is reported and
 leaves the scene exactly as it was.
+
+Thin: the work is ``bridge/bake.py``'s; failures are reported through
+``operators/reporting.py``.
 """
 
 from __future__ import annotations

@@ -7,6 +7,8 @@ devices: one ``.rgs`` file with a ReGIS frame per line, or one XBM file per
 frame (``shot.xbm`` gives ``shot_0001.xbm``, ``shot_0002.xbm``...; a run of
 ``#`` in the name is replaced by the number). The scene returns to its frame
 afterwards. The work is done by ``script_addon.bridge.export``.
+
+Thin: failures are reported through ``operators/reporting.py``.
 """
 
 from __future__ import annotations

@@ -14,6 +14,8 @@ so) is reported as ``FILE:LINE:COL: error: ...`` and leaves nothing behind.
 The imported objects then belong to the user: they carry their Script name
 (``script_name``) but no program key, so a script may name (adopt) them like
 any other object of the scene.
+
+Failures are reported through ``operators/reporting.py``.
 """
 
 from __future__ import annotations

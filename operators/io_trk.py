@@ -4,6 +4,9 @@ Import replaces (or creates) a track's F-curves from the file, so the track
 appears in the Graph Editor at once; a running program that has the track
 sees the marks at the next frame (the track is pinned, as after any edit).
 Export writes what the track's F-curves show now.
+
+Thin: the work is ``bridge/track_tools.py``'s; failures are reported
+through ``operators/reporting.py``.
 """
 
 from __future__ import annotations

@@ -9,6 +9,9 @@
 
 On a Script error the text cursor goes to the error's line and column, the
 message is reported and the panel shows it; nothing is raised into Blender.
+
+Thin: the work is the session's (``bridge/session.py``); failures are
+reported through ``operators/reporting.py``.
 """
 
 from __future__ import annotations

@@ -5,6 +5,8 @@ F-curve (a track's value curve, one of its T/C/B curves or a derived curve).
 "Selected marks" are the marks with a selected keyframe on any of the track's
 F-curves. The work is done by :mod:`script_addon.bridge.track_tools`; a
 command that cannot be done reports why and changes nothing.
+
+Thin: failures are reported through ``operators/reporting.py``.
 """
 
 from __future__ import annotations

@@ -31,6 +31,9 @@ keyed too: location, rotation_quaternion and, when they change, the lens,
 shift and clipping of its camera data. Actions the bake creates are marked
 ``script_baked`` with the program key; running the program again removes
 them (the scripts drive the objects again).
+
+Owns turning a session's frames into keyframes; it must not write Blender
+data before the whole range evaluated without a Script error.
 """
 
 from __future__ import annotations

@@ -23,6 +23,10 @@ computes the timeline up to the current frame again. A ``play`` typed in the
 console therefore starts at ``frame_start`` like one in the text, and
 scrubbing keeps it. Output of frames that were already shown is not printed
 again, except for the plays the statement itself started.
+
+Owns the Console language module and its pending lines; the state is the
+session's (it still calls private Session methods for its checkpoint: the
+session takes that over in issue 17's second step).
 """
 
 from __future__ import annotations

@@ -19,6 +19,9 @@ Displays (read-only, rebuilt whenever their tracks change):
 and acceleration (and, for an accmotion track, its motion, which the F-curve
 itself cannot draw past the last mark) to the track's group;
 :func:`show_path` makes a curve object through three tracks used as x, y, z.
+
+Owns the track commands and displays; it edits tracks only through
+``FCurveTrack.user_replace`` and must not restore checkpoints itself.
 """
 
 from __future__ import annotations

@@ -25,6 +25,10 @@ values that changed are taken over as changes at the current frame.
 This module also finds the add-on preferences (``operators/preferences.py``
 registers the class and tells this module its id) and turns preferences and
 scene settings into the keyword arguments of ``session.run_text``.
+
+Owns the control histories and the scene settings; the application
+handlers that call :func:`check_locators` and :func:`resync_controls` live
+in ``bridge/handlers.py`` (this module adds none).
 """
 
 from __future__ import annotations

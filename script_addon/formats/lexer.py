@@ -7,6 +7,8 @@ structure uses ``: ( ) [ ] @ $``). In ``.obj`` files ``#`` is also the
 translation marker; :func:`tokenize` with ``hash_marks=True`` reads a ``#`` as
 a marker when it follows another token on the same line and is followed by a
 number, and as a comment everywhere else.
+
+Owns tokens and their positions; it builds no objects (the readers do).
 """
 
 from __future__ import annotations

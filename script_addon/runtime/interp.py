@@ -5,6 +5,10 @@ that compiled code runs in (``G``), the compile-time symbols, the built-in
 table bound to this session, the event trees being played, the object world,
 the viewing state and the display device. The terminal interpreter, the
 interactive prompt and the Blender bridge each drive one.
+
+Owns a session's namespace, its compile/run/play and its errors' positions;
+it imports no ``bpy``. The spellings of generated names come from
+``lang/names.py``.
 """
 
 from __future__ import annotations

@@ -14,6 +14,9 @@ The methods named after the object built-ins (``ldobj``, ``delobj``, ...,
 ``getobj``) raise :class:`~script_addon.errors.ScriptRuntimeError` for a user
 mistake; data-file errors come from :mod:`script_addon.formats` with their
 own file position.
+
+Owns the pure world's nodes, names and transforms; it imports no ``bpy``
+and knows nothing of Blender objects (``bridge/mirror.py`` mirrors it).
 """
 
 from __future__ import annotations
