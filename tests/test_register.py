@@ -266,6 +266,18 @@ def test_pure_runtime_imports_without_bpy():
     assert result.stdout.strip().endswith("ok")
 
 
+def test_pytest_does_not_import_the_root_package():
+    # the root __init__.py is the add-on (it imports bpy); tests import it only
+    # on purpose, as ADDON_NAME (conftest's _Layout keeps pytest off it)
+    from conftest import ADDON_NAME
+
+    root_init = str(ROOT / "__init__.py")
+    imported = [name for name, m in list(sys.modules.items())
+                if getattr(m, "__file__", None) == root_init and name != ADDON_NAME]
+    assert not imported
+    assert str(ROOT.parent) not in sys.path     # no sibling folder became importable
+
+
 def _python_files():
     for folder in ("script_addon", "operators", "panels"):
         yield from sorted((ROOT / folder).rglob("*.py"))
