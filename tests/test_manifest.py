@@ -168,6 +168,7 @@ def test_built_package_installs_and_enables_as_an_extension(built_package, tmp_p
 @needs_bpy
 @pytest.mark.parametrize("path", ["tests/conftest.py", "tools/test.sh", ".ci/run", ".venv/bin/python",
                                   ".git/HEAD", ".hypothesis/x", "requirements.txt", "pyproject.toml",
+                                  "requirements-pure.txt", ".venv-pure/bin/python",
                                   "benchmarks/", "out/x", "dist/y.zip", "a/__pycache__/b.pyc",
                                   "x.blend1", "wheels/old-0.1-py3-none-any.whl"])
 def test_exclude_patterns_drop_development_files(path):
