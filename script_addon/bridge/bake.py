@@ -31,6 +31,9 @@ keyed too: location, rotation_quaternion and, when they change, the lens,
 shift and clipping of its camera data. Actions the bake creates are marked
 ``script_baked`` with the program key; running the program again removes
 them (the scripts drive the objects again).
+
+Owns turning a session's frames into keyframes; it must not write Blender
+data before the whole range evaluated without a Script error.
 """
 
 from __future__ import annotations
@@ -45,6 +48,7 @@ from ..errors import ScriptError
 from ..scene.transforms import local_matrix
 from . import camera as _camera
 from . import compat
+from . import session as S
 from .mirror import PROP_ADOPTED, PROP_BAKED
 
 GROUP = "Object Transforms"
@@ -468,7 +472,6 @@ def bake_session(session, frame_start=None, frame_end=None):
 def bake_scene(scene, frame_start=None, frame_end=None):
     """Bake every session bound to ``scene``. All are evaluated first, so a
     Script error in any of them leaves the scene as it was."""
-    from . import session as S
     sessions = [s for s in S.sessions_of(scene) if s.bound]
     if not sessions:
         raise BakeError("no Script program is bound to this scene's timeline")

@@ -23,6 +23,10 @@ computes the timeline up to the current frame again. A ``play`` typed in the
 console therefore starts at ``frame_start`` like one in the text, and
 scrubbing keeps it. Output of frames that were already shown is not printed
 again, except for the plays the statement itself started.
+
+Owns the Console language module and its pending lines; the state is the
+session's (it still calls private Session methods for its checkpoint: the
+session takes that over in issue 17's second step).
 """
 
 from __future__ import annotations
@@ -31,6 +35,7 @@ import sys
 
 import bpy
 
+from ..builtins.registry import BUILTINS
 from ..errors import ScriptError
 from ..lang.parser import Incomplete, parse
 from . import camera as _camera
@@ -230,7 +235,6 @@ def candidates(sess, prefix):
         names |= set(sess.rt.builtins.names())
         names |= set(sess.rt.symbols.globals) | set(sess.rt.symbols.procs)
     else:
-        from ..builtins.registry import BUILTINS
         names |= set(BUILTINS.names())
     return sorted(n for n in names if n.startswith(prefix))
 

@@ -19,6 +19,9 @@ Displays (read-only, rebuilt whenever their tracks change):
 and acceleration (and, for an accmotion track, its motion, which the F-curve
 itself cannot draw past the last mark) to the track's group;
 :func:`show_path` makes a curve object through three tracks used as x, y, z.
+
+Owns the track commands and displays; it edits tracks only through
+``FCurveTrack.user_replace`` and must not restore checkpoints itself.
 """
 
 from __future__ import annotations
@@ -58,15 +61,6 @@ def active_track(context, readonly=False):
     if fc is None or scene is None:
         return None, None
     return FT.track_of_fcurve(fc, scene, readonly=readonly)
-
-
-def key_at(track, frame):
-    """The key of the mark whose keyframe is at ``frame`` (float32), or None."""
-    f = float(np.float32(frame))
-    for key in track.keys():
-        if float(np.float32(key)) == f:
-            return key
-    return None
 
 
 def selected_keys(track):

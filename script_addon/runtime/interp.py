@@ -5,6 +5,10 @@ that compiled code runs in (``G``), the compile-time symbols, the built-in
 table bound to this session, the event trees being played, the object world,
 the viewing state and the display device. The terminal interpreter, the
 interactive prompt and the Blender bridge each drive one.
+
+Owns a session's namespace, its compile/run/play and its errors' positions;
+it imports no ``bpy``. The spellings of generated names come from
+``lang/names.py``.
 """
 
 from __future__ import annotations
@@ -21,6 +25,7 @@ from pathlib import Path
 from .. import builtins as _builtins_pkg  # noqa: F401  (registers the built-ins)
 from ..builtins.registry import BUILTINS
 from ..errors import ScriptError, ScriptRuntimeError, ScriptTimeout, line_of
+from ..lang import names
 from ..lang.compiler import Compiler, stack_depth
 from ..lang.parser import parse
 from ..lang.symbols import CONSTANTS, DEFAULTS, Symbols
@@ -133,7 +138,7 @@ class Runtime:
                  _S_kill=events.Instance.kill)
 
     def _bind(self, b):
-        self.G["b_" + b.name] = types.MethodType(b.fn, self) if b.rt else b.fn
+        self.G[names.builtin(b.name)] = types.MethodType(b.fn, self) if b.rt else b.fn
 
     def add_builtin(self, b):
         """Add a session-only built-in (user Python built-ins, the UI layer)."""
@@ -234,7 +239,7 @@ class Runtime:
     def globals(self):
         """Script globals by Script name."""
         G = self.G
-        return {n: G.get("v_" + n) for n in self.symbols.globals}
+        return {n: G.get(names.var(n)) for n in self.symbols.globals}
 
     # ------------------------------------------------------------- running
     def compile(self, text, filename="<input>", line_offset=0):
@@ -304,7 +309,6 @@ class Runtime:
         depth = stack_depth()
         # the limit is relative to where Script code starts, so it holds as set
         sys.setrecursionlimit(depth + self.recursion_limit + 200)
-        self._rec_base = depth
         try:
             return fn(*args)
         except _Play:
@@ -362,13 +366,6 @@ class Runtime:
             restore()
         return count
 
-    def cycle(self, root):
-        """One guarded activation cycle of ``root`` (Blender's frame handler)."""
-        def one():
-            self.watchdog.arm(self.budget)
-            events.activate(root)
-        self.call_guarded(one)
-
     def _install_signals(self):
         import threading
         if threading.current_thread() is not threading.main_thread() or \
@@ -417,10 +414,11 @@ class Runtime:
 
     def _context(self, frames):
         for frame, code, _ in reversed(frames):
-            if code.co_name.startswith("_S_act_"):
-                t = frame.f_locals.get("v_t")
+            script = names.script_of_activation(code.co_name)
+            if script is not None:
+                t = frame.f_locals.get(names.var("t"))
                 tt = f", t={t:g}" if isinstance(t, float) else ""
-                return f"in script {code.co_name[7:]}{tt}"
+                return f"in script {script}{tt}"
         return None
 
     def _locate(self, err, exc):
