@@ -51,6 +51,14 @@ def build_parser():
                    help="render engine for --render (default BLENDER_WORKBENCH)")
     p.add_argument("--blend", metavar="FILE.blend",
                    help="with --render: also save the scene to this .blend file")
+    p.add_argument("--bake", action="store_true",
+                   help="with --blend and no --render: bake the frames to keyframes and "
+                        "save a .blend any render farm renders (docs/farm.md)")
+    p.add_argument("--farm", metavar="ADDRESS",
+                   help="with --render: render in chunks on a Dask scheduler "
+                        "(tcp://HOST:PORT, or local:K for K local workers; docs/farm.md)")
+    p.add_argument("--chunk", type=int, metavar="N",
+                   help="frames per chunk with --farm or --bake")
     return p
 
 
@@ -161,6 +169,9 @@ def main(argv=None, stdin=None, stdout=None, stderr=None):
     stderr = stderr or sys.stderr
     try:
         args = build_parser().parse_args(argv)
+        if args.farm or args.bake or args.chunk is not None:
+            from .farm.entry import farm_entry
+            return farm_entry(args, stdout, stderr)
         if args.render:
             from .bridge.headless import render_main
             return render_main(args, stdout, stderr)

@@ -184,8 +184,21 @@ def _save_program_text(sess, scene):
     scene[S.PROP_SESSIONS] = data
 
 
-def render_main(args, stdout, stderr):
-    """The ``--render`` mode of the terminal interpreter; returns the exit status."""
+def _script_error(sess, stderr, report):
+    """Print the session's Script error; with a ``report`` dict (a farm
+    chunk, script_addon/farm/worker.py) also record its text and the frame
+    whose cycle raised it (None: the program's top level). Returns 1."""
+    stderr.write(sess.error.format() + "\n")
+    if report is not None:
+        report.update(error=sess.error.format(), frame=sess.error_frame)
+    return 1
+
+
+def render_main(args, stdout, stderr, report=None):
+    """The ``--render`` mode of the terminal interpreter; returns the exit
+    status. A farm chunk passes ``report`` (see :func:`_script_error`) and
+    sets ``args.span_end``, the last frame of the whole farm range, so that
+    every chunk frames the same camera as one process would."""
     from .. import bridge
     from ..cli import parse_sets
 
@@ -214,19 +227,17 @@ def render_main(args, stdout, stderr):
         sess = S.run_file(path, scene, trusted=not args.untrusted, options=options,
                           budget=args.budget)
         if sess.error is not None:
-            stderr.write(sess.error.format() + "\n")
-            return 1
+            return _script_error(sess, stderr, report)
         if scene.camera is None:
-            span = (scene.frame_start, max(scene.frame_end, b))
+            span = (scene.frame_start,
+                    max(scene.frame_end, b, getattr(args, "span_end", None) or b))
             bounds = scene_bounds(sess, *span)
             if sess.error is not None:
-                stderr.write(sess.error.format() + "\n")
-                return 1
+                return _script_error(sess, stderr, report)
             framing_camera(scene, bounds)
         frames = record_motion(sess, scene, a, b)
         if frames is None:
-            stderr.write(sess.error.format() + "\n")
-            return 1
+            return _script_error(sess, stderr, report)
         motion = {"format": "script-motion", "version": 1, "program": path,
                   "fps": scene.render.fps, "frame_start": a, "frame_end": b,
                   "frames": frames}
@@ -243,8 +254,7 @@ def render_main(args, stdout, stderr):
         finally:
             scene.frame_start, scene.frame_end = saved_range
         if sess.error is not None:
-            stderr.write(sess.error.format() + "\n")
-            return 1
+            return _script_error(sess, stderr, report)
         stdout.write(f"script: rendered frames {a}..{b} of {os.path.basename(path)} "
                      f"to {out_dir}\n")
         if args.blend:
@@ -255,6 +265,8 @@ def render_main(args, stdout, stderr):
         return 0
     except ScriptError as e:
         stderr.write(e.format() + "\n")
+        if report is not None:
+            report.update(error=e.format(), frame=None)
         return 1
     finally:
         bridge.unregister()

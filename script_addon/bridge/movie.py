@@ -91,3 +91,17 @@ def contact_sheet(folder, out_path, columns=4, count=12, thumb_width=320, border
     img.save()
     bpy.data.images.remove(img)
     return out_path
+
+
+def encode_movie_bytes(frames, fps=24):
+    """The MP4 of ``frames`` (``{file name: PNG bytes}``, in name order) as
+    bytes: a farm worker encodes what other workers rendered."""
+    import tempfile
+    with tempfile.TemporaryDirectory(prefix="script-movie-") as folder:
+        for name, data in frames.items():
+            with open(os.path.join(folder, os.path.basename(name)), "wb") as f:
+                f.write(data)
+        out = os.path.join(folder, "movie.mp4")
+        encode_mp4(folder, out, fps)
+        with open(out, "rb") as f:
+            return f.read()

@@ -74,6 +74,7 @@ class Session:
         self.log = collections.deque(maxlen=LOG_LINES)
         self._partial = ""
         self.error = None
+        self.error_frame = None
         self.error_reported = False
         self.paused = False
         self._frame0 = frame0         # fixed frame of cycle 0 (a resumed binding)
@@ -154,6 +155,7 @@ class Session:
             self.mirror.begin()
         self.rt = self._make_runtime()
         self.error = None
+        self.error_frame = None
         self.error_reported = False
         self.paused = False
         self.frame0 = scene.frame_start if self._frame0 is None else int(self._frame0)
@@ -190,8 +192,9 @@ class Session:
         for p in self.options.get("builtins") or ():   # --builtins FILE.py
             self.rt.load_builtins_file(p)
 
-    def _fail(self, e):
+    def _fail(self, e, frame=None):
         self.error = e
+        self.error_frame = frame   # the frame whose cycle raised it; None: top level
         self.paused = True
         if not self.error_reported:
             self.error_reported = True
@@ -230,7 +233,7 @@ class Session:
                 restored = restored or not sync
                 self.rt.call_guarded(self._cycles, target)
         except ScriptError as e:
-            self._fail(e)
+            self._fail(e, self.frame0 + self.done)
             ok = False
         finally:
             self._muted = False
@@ -272,7 +275,7 @@ class Session:
         try:
             self.rt.call_guarded(self._cycles, target, {id(r) for r in fresh})
         except ScriptError as e:
-            self._fail(e)
+            self._fail(e, self.frame0 + self.done)
         finally:
             self._muted = False
 
