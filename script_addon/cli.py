@@ -12,6 +12,7 @@ import os
 import sys
 from pathlib import Path
 
+from .cli_values import parse_frames, parse_sets  # noqa: F401  (also used as cli.*)
 from .errors import ScriptError, UsageError
 from .runtime.userlib import USER_BUILTINS  # noqa: F401  (the auto-loaded module's name)
 
@@ -60,35 +61,6 @@ def build_parser():
     p.add_argument("--chunk", type=int, metavar="N",
                    help="frames per chunk with --farm or --bake")
     return p
-
-
-def parse_frames(text):
-    """``N`` -> (None, N); ``A:B`` -> (A, B)."""
-    if text is None:
-        return None, None
-    try:
-        if ":" in text:
-            a, b = text.split(":", 1)
-            a, b = int(a), int(b)
-            if b < a:
-                raise ValueError
-            return a, b
-        n = int(text)
-        if n < 0:
-            raise ValueError
-        return None, n
-    except ValueError:
-        raise UsageError(f"--frames takes N or A:B (whole numbers), not {text!r}") from None
-
-
-def parse_sets(items):
-    out = {}
-    for item in items:
-        if "=" not in item:
-            raise UsageError(f"--set takes NAME=VALUE, not {item!r}")
-        name, value = item.split("=", 1)
-        out[name.strip()] = value
-    return out
 
 
 def make_runtime(args, out=None, err=None, stdin=None):

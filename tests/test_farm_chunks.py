@@ -94,8 +94,9 @@ def test_payload_ships_what_the_program_reads(tmp_path, monkeypatch):
     (prog_dir / "unused.shp").write_text("not read")
     monkeypatch.setenv("SCRIPT_PATH", str(DATA))
     monkeypatch.chdir(tmp_path)
-    args = cli.build_parser().parse_args([str(prog_dir / "p.s"), "--render", "out"])
-    pay, warnings = P.collect(prog_dir / "p.s", args, 8, ["--engine", "CYCLES"])
+    args = cli.build_parser().parse_args([str(prog_dir / "p.s"), "--render", "out",
+                                          "--engine", "CYCLES", "--set", "k=2"])
+    pay, warnings = P.collect(prog_dir / "p.s", args, 8)
     assert warnings == []
     roots = dict((root, files) for root, files in pay["roots"])
     assert set(roots[str(prog_dir)]) == {"p.s", "height.trk", "script_builtins.py"}
@@ -108,9 +109,11 @@ def test_payload_ships_what_the_program_reads(tmp_path, monkeypatch):
     assert program.read_text() == PROGRAM
     assert (worker_roots[1] / "base.prm").read_bytes() == (DATA / "base.prm").read_bytes()
     assert rename[str(worker_roots[1])] == str(DATA)
-    argv = P.chunk_argv(pay, program, worker_roots, builtins, "/o", 4, 6)
-    assert argv[:5] == [str(program), "--render", "/o", "--frames", "4:6"]
-    assert argv[-2:] == ["--engine", "CYCLES"] and argv.count("--path") == len(worker_roots) - 1
+    ns = P.chunk_args(pay, program, worker_roots, builtins, "/o", 4, 6)
+    expect = cli.build_parser().parse_args(
+        [str(program), "--render", "/o", "--frames", "4:6", "--engine", "CYCLES",
+         "--set", "k=2", *[a for r in worker_roots[1:] for a in ("--path", str(r))]])
+    assert vars(ns) == vars(expect)
 
     # the worker's copy runs in the terminal interpreter with only those files
     monkeypatch.setenv("SCRIPT_PATH", "")
@@ -130,7 +133,7 @@ def test_payload_keeps_names_that_climb_out_of_the_program_folder(tmp_path, monk
     monkeypatch.setenv("SCRIPT_PATH", "")
     monkeypatch.chdir(tmp_path / "prog")
     args = cli.build_parser().parse_args([str(prog), "--render", "out"])
-    pay, _ = P.collect(prog, args, 1, [])
+    pay, _ = P.collect(prog, args, 1)
     program, roots, _, _ = P.unpack(pay, tmp_path / "w")
     assert (roots[0] / ".." / "shared" / "h.trk").is_file()
     assert (tmp_path / "w") in program.resolve().parents

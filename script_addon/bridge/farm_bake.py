@@ -31,7 +31,7 @@ OUTPUT = "//frames/frame_####"
 def bake_main(args, stdout, stderr):
     """Run, bake and save; returns the exit status."""
     from .. import bridge
-    from ..cli import parse_sets
+    from ..cli_values import parse_sets
 
     if len(args.files) != 1 or args.files[0] == "-":
         raise UsageError("--bake takes exactly one program file")

@@ -61,7 +61,7 @@ CAMERA_NAME = "Script Render Camera"
 
 def frame_range(args, scene):
     """(A, B) from ``--frames``; raises UsageError."""
-    from ..cli import parse_frames
+    from ..cli_values import parse_frames
     first, last = parse_frames(args.frames)
     if first is None and last is None:
         return scene.frame_start, scene.frame_end
@@ -200,7 +200,7 @@ def render_main(args, stdout, stderr, report=None):
     sets ``args.span_end``, the last frame of the whole farm range, so that
     every chunk frames the same camera as one process would."""
     from .. import bridge
-    from ..cli import parse_sets
+    from ..cli_values import parse_sets
 
     if len(args.files) != 1 or args.files[0] == "-":
         raise UsageError("--render takes exactly one program file")

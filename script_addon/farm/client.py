@@ -45,27 +45,9 @@ def import_distributed():
     return distributed
 
 
-def passthrough(args):
-    """The options every chunk gets as they were given."""
-    argv = []
-    if args.engine:
-        argv += ["--engine", args.engine]
-    if args.display:
-        argv += ["--display", args.display]
-    for item in args.set:
-        argv += ["--set", item]
-    if args.budget is not None:
-        argv += ["--budget", repr(args.budget)]
-    if args.recursion:
-        argv += ["--recursion", str(args.recursion)]
-    if args.untrusted:
-        argv.append("--untrusted")
-    return argv
-
-
 def check_args(args):
     """(program path, first, last) of a --farm render; raises UsageError."""
-    from ..cli import parse_frames
+    from ..cli_values import parse_frames
     if not args.render:
         raise UsageError("--farm needs --render DIR (where the frames arrive)")
     for flag, given in (("--output", args.output), ("--blend", args.blend),
@@ -160,7 +142,7 @@ def farm_main(args, stdout, stderr):
     path, first, last = check_args(args)
     out_dir = os.path.abspath(args.render)
     try:
-        pay, warnings = _payload.collect(path, args, last, passthrough(args))
+        pay, warnings = _payload.collect(path, args, last)
     except ScriptSyntaxError as e:
         stderr.write(e.format() + "\n")
         return 1

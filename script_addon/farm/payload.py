@@ -35,7 +35,8 @@ class Payload(dict):
     """``program`` (its name in root 0), ``client_program`` (the client's
     absolute path), ``roots`` (per search folder: the client's path and
     ``{relative name: bytes}``), ``builtins`` (``[(name, bytes)]`` of the
-    ``--builtins`` files) and ``argv`` (the options every chunk gets)."""
+    ``--builtins`` files) and ``options`` (the client's parsed options that
+    every chunk takes as they are)."""
 
 
 DATA_SUFFIXES = (".shp", ".prm", ".obj", ".trk")
@@ -126,11 +127,11 @@ def _recording_finder(rt, found, warnings):
     return original
 
 
-def collect(path, args, last_frame, passthrough):
+def collect(path, args, last_frame):
     """The :class:`Payload` of program ``path`` rendered up to ``last_frame``
-    with ``args`` (the parsed options); ``passthrough`` is the option list
-    every chunk gets. Returns (payload, warnings); raises ScriptSyntaxError."""
-    from ..cli import parse_sets
+    with ``args`` (the parsed options). Returns (payload, warnings); raises
+    ScriptSyntaxError."""
+    from ..cli_values import parse_sets
     from ..runtime.interp import DEFAULT_BUDGET, Runtime
     path = Path(path).resolve()
     trusted = not args.untrusted
@@ -175,7 +176,8 @@ def collect(path, args, last_frame, passthrough):
         files[i][name] = (roots[i] / name).read_bytes()
     payload = Payload(program=path.name, client_program=str(path),
                       roots=[(str(r), f) for r, f in zip(roots, files)],
-                      builtins=builtins, argv=list(passthrough))
+                      builtins=builtins,
+                      options={k: v for k, v in vars(args).items() if k not in _PER_CHUNK})
     return payload, warnings
 
 
@@ -218,11 +220,21 @@ def unpack(payload, folder):
     return roots[0] / payload["program"], roots, builtins, rename
 
 
-def chunk_argv(payload, program, roots, builtins, out_dir, a, b):
-    """The ``script`` command line (without ``script``) of one chunk."""
-    argv = [str(program), "--render", str(out_dir), "--frames", f"{a}:{b}"]
-    for r in roots[1:]:
-        argv += ["--path", str(r)]
-    for f in builtins:
-        argv += ["--builtins", str(f)]
-    return argv + list(payload["argv"])
+#: The client's options a chunk does not take as they are: its own program,
+#: output, frames, folders and files, and the farm's own options.
+_PER_CHUNK = ("files", "render", "frames", "path", "builtins", "output", "blend",
+              "bake", "farm", "chunk")
+
+
+def chunk_args(payload, program, roots, builtins, out_dir, a, b):
+    """The options of one chunk, as ``script PROGRAM --render OUT --frames
+    A:B --path ROOT1 ... --builtins FILE ...`` plus the client's others
+    (engine, --set, budget, display, ...) would parse them."""
+    import argparse
+    ns = argparse.Namespace(**payload["options"])
+    ns.files, ns.render, ns.frames = [str(program)], str(out_dir), f"{a}:{b}"
+    ns.path = [str(r) for r in roots[1:]]
+    ns.builtins = [str(f) for f in builtins]
+    ns.output = ns.blend = ns.farm = ns.chunk = None
+    ns.bake = False
+    return ns

@@ -46,7 +46,6 @@ def render_chunk(payload, a, b, span_end):
     """Render frames ``a..b`` of ``payload``'s program (see the module
     docstring); ``span_end`` is the whole farm range's last frame."""
     from ..bridge.headless import render_main
-    from ..cli import build_parser
     from ..errors import UsageError
     scratch = tempfile.mkdtemp(prefix="script-farm-")
     saved_path = os.environ.get("SCRIPT_PATH")
@@ -54,11 +53,10 @@ def render_chunk(payload, a, b, span_end):
     try:
         program, roots, builtins, rename = _payload.unpack(payload, scratch)
         out_dir = Path(scratch) / "out"
-        argv = _payload.chunk_argv(payload, program, roots, builtins, out_dir, a, b)
+        args = _payload.chunk_args(payload, program, roots, builtins, out_dir, a, b)
+        args.span_end = span_end
         out, err, report = io.StringIO(), io.StringIO(), {}
         try:
-            args = build_parser().parse_args(argv)
-            args.span_end = span_end
             status = render_main(args, out, err, report=report)
         except UsageError as e:
             return {"status": "usage", "message": str(e)}
