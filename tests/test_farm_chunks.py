@@ -150,6 +150,18 @@ def test_a_syntax_error_stops_the_client_before_any_farm(tmp_path):
     assert not (tmp_path / "o").exists()
 
 
+def test_an_unreachable_scheduler_is_reported(tmp_path, monkeypatch):
+    pytest.importorskip("distributed")
+    from script_addon.farm import client
+    monkeypatch.setattr(client, "CONNECT_TIMEOUT", "1s")
+    prog = tmp_path / "p.s"
+    prog.write_text("script s() { }\nplay s();\n")
+    rc, out, err = run([str(prog), "--render", str(tmp_path / "o"), "--frames", "1:4",
+                        "--farm", "tcp://127.0.0.1:9"])
+    assert rc == 1 and "cannot reach the scheduler at tcp://127.0.0.1:9" in err
+    assert "Traceback" not in err
+
+
 def run(argv):
     out, err = io.StringIO(), io.StringIO()
     return cli.main(argv, stdout=out, stderr=err), out.getvalue(), err.getvalue()

@@ -25,12 +25,15 @@ import json
 import logging
 import os
 import re
+import uuid
 
 from ..errors import ScriptSyntaxError, UsageError
 from . import chunks as _chunks
 from . import payload as _payload
 
 RETRIES = 2
+#: How long to wait for a scheduler given by address.
+CONNECT_TIMEOUT = "10s"
 INSTALL_HINT = ("--farm needs dask.distributed, which is not installed: "
                 "pip install '.[farm]' in this project (or pip install 'dask[distributed]')")
 _LOCAL = re.compile(r"local:(\d+)$")
@@ -84,7 +87,7 @@ def connect(distributed, address):
         return distributed.Client(cluster), cluster, k
     if address.startswith("local"):
         raise UsageError(f"--farm takes local:K or a scheduler address, not {address!r}")
-    client = distributed.Client(address, timeout="20s")
+    client = distributed.Client(address, timeout=CONNECT_TIMEOUT)
     workers = len(client.scheduler_info().get("workers", {}))
     return client, None, max(1, workers)
 
@@ -118,9 +121,10 @@ def run_chunks(client, distributed, pay, chunk_list, span_end, render, stdout):
     """Submit every chunk, take the results as they come."""
     from .worker import render_chunk
     futures = {}
+    run_id = uuid.uuid4().hex[:12]          # a scheduler may serve several renders
     for a, b in chunk_list:
         fut = client.submit(render_chunk, pay, a, b, span_end, retries=RETRIES, pure=False,
-                            key=f"script-chunk-{a}-{b}-{os.getpid()}-{id(render)}")
+                            key=f"script-chunk-{a}-{b}-{run_id}")
         futures[fut] = (a, b)
     done = 0
     for fut in distributed.as_completed(futures):
