@@ -162,3 +162,31 @@ def test_baked_blend_renders_a_chunk_as_the_script_render(reference, tmp_path):
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert "RANGE 1 8" in proc.stdout
     assert_same_frames(tmp_path / "farm", base / "one", range(4, 7))
+
+
+def test_the_local_cluster_listens_on_loopback_only():
+    import distributed
+
+    from script_addon.farm import client as farm_client
+    cl, cluster, workers = farm_client.connect(distributed, "local:2")
+    try:
+        info = cl.scheduler_info()
+        assert workers == 2 and len(info["workers"]) == 2
+        assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
+        for address, w in info["workers"].items():
+            assert address.startswith("tcp://127.0.0.1:") and w["nthreads"] == 1
+        pids = cl.run(os.getpid)                 # worker processes, not threads
+        assert len(set(pids.values())) == 2 and os.getpid() not in pids.values()
+        # every socket the cluster listens on (scheduler, its HTTP routes,
+        # nannies, workers), in this process and its children, is on 127.0.0.1
+        import psutil
+        me = psutil.Process()
+        procs = [me, *me.children(recursive=True)]
+        assert set(pids.values()) <= {p.pid for p in procs}
+        listening = [c.laddr for p in procs for c in p.net_connections(kind="inet")
+                     if c.status == psutil.CONN_LISTEN]
+        assert len(listening) >= 3                        # scheduler + 2 workers at least
+        assert {a.ip for a in listening} == {"127.0.0.1"}, listening
+    finally:
+        cl.close()
+        cluster.close()
