@@ -190,3 +190,13 @@ def test_the_local_cluster_listens_on_loopback_only():
     finally:
         cl.close()
         cluster.close()
+
+
+def test_a_script_error_while_baking_writes_no_blend(tmp_path):
+    prog = tmp_path / "bad.s"
+    prog.write_text('ldobj("ball");\nscript s() {\n  setobj("ball", "px", 1 / (t - 4));\n}\n'
+                    'play s();\n')
+    blend = tmp_path / "bad.blend"
+    rc, out, err = script(prog, "--blend", blend, "--bake", "--frames", "1:8")
+    assert rc == 1 and f"{prog}:3:" in err and "division by zero" in err
+    assert "Traceback" not in err and not blend.exists()
