@@ -122,6 +122,10 @@ class Runtime:
         self.track_factory = None
         self._pending_input = []
         self.files = FileAccess(self)
+        # the data finder: ``rt.find_data(name, ext)`` is the path of data file
+        # ``name``, under the file rules of .fileaccess (a host may wrap it,
+        # keeping its ``check_read``)
+        self.find_data = self.files
         if self.options.get("output_granted"):
             self.files.grant_write(output_root(self.options))
         self.G = {"__builtins__": {}}
@@ -228,12 +232,6 @@ class Runtime:
             if p:
                 dirs.append(Path(p))
         return dirs
-
-    @property
-    def find_data(self):
-        """The data finder: ``rt.find_data(name, ext)`` is the path of data file
-        ``name``; it applies the file rules of :mod:`.fileaccess`."""
-        return self.files
 
     @property
     def globals(self):
