@@ -3,8 +3,8 @@
 Both draw the scene's visible objects as wireframes through the Script viewing
 pipeline, from the scene camera (the Script camera when a Script program set a
 view), over a frame range (the scene's unless given), into the Script display
-devices: one ``.rgs`` file with a ReGIS frame per line, or one XBM file per
-frame (``shot.xbm`` gives ``shot_0001.xbm``, ``shot_0002.xbm``...; a run of
+devices: one ``.rgs`` ReGIS stream (the setup, then a frame per line), or one
+XBM file per frame (``shot.xbm`` gives ``shot_0001.xbm``, ``shot_0002.xbm``...; a run of
 ``#`` in the name is replaced by the number). The scene returns to its frame
 afterwards. The work is done by ``script_addon.bridge.export``.
 """
@@ -35,6 +35,11 @@ class _ExportScript(ExportHelper):
         description="Leave out the edges of polygons that turn their back to the "
                     "camera (as setbackface(1) does)",
         default=False)
+    use_mono: BoolProperty(
+        name="Monochrome",
+        description="ReGIS: draw every line white instead of in the VT125 colour "
+                    "nearest to the object's colour",
+        default=False)
 
     @classmethod
     def poll(cls, context):
@@ -56,6 +61,8 @@ class _ExportScript(ExportHelper):
         col.prop(self, "frame_start")
         col.prop(self, "frame_end")
         layout.prop(self, "use_backface")
+        if self.kind == "regis":
+            layout.prop(self, "use_mono")
 
     def execute(self, context):
         scene = context.scene
@@ -69,7 +76,8 @@ class _ExportScript(ExportHelper):
             return {"CANCELLED"}
         try:
             dev = _export.export_scene(scene, self.kind, path, start, end,
-                                       backface=self.use_backface)
+                                       backface=self.use_backface,
+                                       mono=self.use_mono)
         except ScriptError as exc:
             self.report({"ERROR"}, exc.message)
             return {"CANCELLED"}

@@ -41,6 +41,8 @@ def build_parser():
                    help="display device (default: $SCRIPT_DISPLAY or none)")
     p.add_argument("--output", metavar="PATH",
                    help="display output: a .rgs file for regis, a folder for vs100")
+    p.add_argument("--mono", action="store_true",
+                   help="regis: draw every line in one colour (white)")
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                    help="value of an interface control (slider, button, menu, prompt)")
     p.add_argument("--path", action="append", default=[], metavar="DIR",
@@ -92,6 +94,7 @@ def make_runtime(args, out=None, err=None, stdin=None):
         "frames": frames,
         "display": args.display or os.environ.get("SCRIPT_DISPLAY") or "none",
         "output": args.output,
+        "mono": args.mono,
         "set": parse_sets(args.set),
         "path": args.path,
     }

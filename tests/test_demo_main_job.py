@@ -20,6 +20,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
+import regis_reader as rr
 from conftest import ROOT
 
 FRAMES = 6
@@ -57,12 +58,15 @@ def rgb(path):
 
 def test_regis_stream_has_one_frame_per_cycle(out):
     data = (out / "dm.rgs").read_bytes()
-    frames = REGIS_FRAME.findall(data)
+    setup, *frames = REGIS_FRAME.findall(data)
+    assert setup.startswith(b"S(A[0,0][767,479])")      # the whole screen, colours
     assert len(frames) == FRAMES
-    assert data.count(b"\x1bP") == data.count(b"\x1b\\") == FRAMES
+    assert data.count(b"\x1bP") == data.count(b"\x1b\\") == FRAMES + 1
     for body in frames:
         assert body.startswith(b"S(E)")                  # each frame erases first
-        assert body.count(b"V[") > 50                    # and draws the scene's lines
+    drawn = rr.read_frames(data.decode("ascii"))
+    assert len(drawn) == FRAMES
+    assert all(len(f.lines) > 50 for f in drawn)         # and draws the scene's lines
     assert frames[0] != frames[-1]                       # the arm moves
 
 
@@ -145,7 +149,7 @@ def test_only_runs_the_steps_named(tmp_path):
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert re.findall(r"^demo: \[(\w+)\] wrote ", proc.stdout, re.M) == ["regis"]
     assert sorted(p.name for p in folder.iterdir()) == ["dm.rgs"]
-    assert len(REGIS_FRAME.findall((folder / "dm.rgs").read_bytes())) == 2
+    assert len(REGIS_FRAME.findall((folder / "dm.rgs").read_bytes())) == 1 + 2
 
 
 def test_unknown_step_is_a_usage_error(tmp_path):

@@ -13,6 +13,7 @@ from script_addon.builtins.registry import BUILTINS
 from script_addon.devices import (NullDevice, RegisDevice, VS100Device, close_display,
                                   device_kind, open_device)
 from script_addon.errors import ScriptRuntimeError
+from script_addon.devices.regis import SETUP
 from script_addon.view.pipeline import Viewing
 from test_view_support import FakeRuntime, FakeWorld, cube
 
@@ -121,7 +122,8 @@ def test_demo_display_sequence_to_a_regis_file(tmp_path):
     assert rt.display is None
     frames = rr.read_frames(out.read_text())
     assert [len(f.lines) for f in frames] == [25, 25, 25]
-    assert out.read_text().count("\n") == 3
+    text = out.read_text()
+    assert text.count("\n") == 4 and text.startswith(SETUP)    # setup, 3 frames
 
 
 def test_displayobj_unknown_name_and_no_world():
@@ -154,7 +156,7 @@ def test_live_regis_goes_through_rt_write():
     D.initdisplay(rt)
     D.displayline(rt, 0, 0, 640, 480)
     D.flushdisplay(rt)
-    assert rt.out == ["\x1bP0pS(E)P[64,479]V[703,0]\x1b\\\n"]
+    assert rt.out == [SETUP, "\x1bP0pS(E)W(I3)P[64,479]V[703,0]\n\x1b\\"]
 
 
 def test_initdisplay_twice_clears_and_keeps_the_device(tmp_path):

@@ -6,8 +6,8 @@ import pytest
 from PIL import Image
 
 import regis_reader as rr
-from script_addon.devices.regis import (OFFSET_X, SCALE, RegisDevice, regis_commands,
-                                        to_vt125)
+from script_addon.devices.regis import (OFFSET_X, SCALE, SETUP, RegisDevice,
+                                        regis_commands, to_vt125)
 from script_addon.devices.vs100 import HEIGHT, WIDTH, VS100Device
 from script_addon.view.pipeline import Viewing
 from script_addon.view.wireframe import wireframe_segments
@@ -29,13 +29,22 @@ ESC = "\x1b"
 #   forward x up ~ (-4, 6, 0)), so (-1,1,1) is the rightmost top corner, X 523;
 # - the bottom face closes its loop (V back to [361,271]); the next face
 #   restarts with P; shared edges appear once: 4 + 4 + 4 vertical = 12 V.
-GOLDEN_CUBE = (
-    "\x1bP0pS(E)"
+PLAIN_CUBE = (
+    "\x1bP0pS(E)W(I3)"
     "P[361,271]V[510,314]V[414,402]V[249,340]V[361,271]"
     "P[359,111]V[234,152]V[418,190]V[523,136]V[359,111]"
     "P[249,340]V[234,152]P[359,111]V[361,271]P[510,314]V[523,136]"
     "P[418,190]V[414,402]"
-    "\x1b\\\n")
+    "\n\x1b\\")
+# The compact frame draws the same 12 lines: every cube corner has three
+# edges, so the 8 odd corners need 4 polylines (4 P), one of them 9 long;
+# "[+4,190]" is shorter than "[418,190]"; "[-2,111]" than "[359,111]".
+GOLDEN_CUBE = (
+    "\x1bP0pS(E)W(I3)"
+    "P[249,340]V[234,152]P[414,402]V[+4,190]P[523,136]V[359,111]"
+    "P[361,271]V[510,314][414,402][249,340][361,271][-2,111][234,152][418,190]"
+    "[523,136][510,314]"
+    "\n\x1b\\")
 
 
 def cube_view():
@@ -44,14 +53,25 @@ def cube_view():
     return v
 
 
-def test_golden_cube_frame():
+def cube_frame(compact=True):
     out = []
-    dev = RegisDevice(out.append)
+    dev = RegisDevice(out.append, compact=compact)
     dev.lines(wireframe_segments(cube_view(), [cube()]))
     dev.flush()
-    assert out == [GOLDEN_CUBE]
-    fr = rr.read_frames(out[0])[0]
-    assert fr.erased and len(fr.lines) == 12 and fr.vectors == 12
+    return out
+
+
+def test_golden_cube_frame():
+    out = cube_frame()
+    assert out == [SETUP, GOLDEN_CUBE]
+    assert cube_frame(compact=False) == [SETUP, PLAIN_CUBE]
+    compact, plain = (rr.read_frames(SETUP + f)[0] for f in (GOLDEN_CUBE, PLAIN_CUBE))
+    assert compact.erased and len(compact.lines) == 12 and compact.positions == 4
+    assert plain.positions == 6
+    canon = {tuple(sorted([(a, b), (c, d)])) for a, b, c, d in plain.lines}
+    assert {tuple(sorted([(a, b), (c, d)])) for a, b, c, d in compact.lines} == canon
+    assert np.array_equal(compact.screen, plain.screen) and compact.lit().sum() > 1000
+    assert len(GOLDEN_CUBE) == len(PLAIN_CUBE) - 30
 
 
 def test_golden_cube_backface_culled_has_nine_edges_none_at_far_corner():
@@ -61,7 +81,7 @@ def test_golden_cube_backface_culled_has_nine_edges_none_at_far_corner():
     dev = RegisDevice(out.append)
     dev.lines(wireframe_segments(v, [cube()]))
     dev.flush()
-    fr = rr.read_frames(out[0])[0]
+    fr = rr.read_frames("".join(out))[0]
     assert len(fr.lines) == 9
     far = (361, 271)          # vertex (-1,-1,-1), from the golden frame
     assert all((a, b) != far and (c, d) != far for a, b, c, d in fr.lines)
@@ -81,10 +101,10 @@ def test_mapping_of_display_corners_and_centre():
 def test_frame_format_and_continuation():
     text, pos = regis_commands(np.array([[0, 0, 320, 240], [320, 240, 640, 0],
                                          [0, 480, 640, 480]]))
-    assert text == "P[64,479]V[384,240]V[703,479]P[64,0]V[703,0]"
+    assert text == "P[64,479]V[384,240][703,479]P[64,0]V[703]"
     assert pos == (703, 0)
     text, _ = regis_commands(np.array([[640, 480, 0, 480]]), start=(703, 0))
-    assert text == "V[64,0]"
+    assert text == "V[64]"                   # already there: no P
 
 
 def test_every_frame_erases_and_shows_the_whole_screen():
@@ -96,11 +116,14 @@ def test_every_frame_erases_and_shows_the_whole_screen():
     dev.flush()                      # no clear: both lines are still on screen
     dev.clear()
     dev.flush()                      # erased: empty frame
+    assert out[0] == SETUP
     frames = rr.read_frames("".join(out))
     assert [len(f.lines) for f in frames] == [1, 2, 0]
     assert all(f.erased for f in frames)
-    for f in out:
-        assert f.startswith(ESC + "P0pS(E)") and f.endswith(ESC + "\\\n")
+    assert [f.lit().sum() for f in frames][2] == 0
+    for f in out[1:]:
+        assert f.startswith(ESC + "P0pS(E)") and f.endswith("\n" + ESC + "\\")
+    assert out[3] == ESC + "P0pS(E)\n" + ESC + "\\"
 
 
 def test_lines_off_the_display_are_cut():
@@ -109,7 +132,7 @@ def test_lines_off_the_display_are_cut():
     dev.line(-320, 240, 960, 240)
     dev.line(-10, -10, -5, -20)      # entirely off: dropped
     dev.flush()
-    fr = rr.read_frames(out[0])[0]
+    fr = rr.read_frames("".join(out))[0]
     assert fr.lines == [(64, 240, 703, 240)]
 
 
@@ -119,22 +142,32 @@ def test_close_writes_pending_frame_once():
     dev.line(0, 0, 10, 10)
     dev.close()
     dev.close()
-    assert len(out) == 1 and closed == [1] and dev.frames == 1
+    assert len(out) == 2 and closed == [1] and dev.frames == 1     # setup, frame
     out2 = []
     dev = RegisDevice(out2.append)
     dev.line(0, 0, 10, 10)
     dev.flush()
     dev.close()                      # nothing new since the flush
-    assert len(out2) == 1
+    assert len(out2) == 2
 
 
 def test_reader_understands_general_regis():
     """The test reader is not tied to our output: relative, partial and chained
-    coordinates, options, whitespace."""
-    s = "\x1bP1p S(E) W(V) P[10,20] V[+5,][,+5][-5,-5] P[100] V[,30]\x1b\\"
+    coordinates, pixel vectors, options, whitespace, line feeds."""
+    s = ("\x1bP1p S(E) W(V) P[10,20] V[+5,][,+5][-5,-5] P[100] V[,30]\n"
+         " 00 7 P[0,0]V[,2]\x1b\\")
     fr = rr.read_frames(s)[0]
     assert fr.lines == [(10, 20, 15, 20), (15, 20, 15, 25), (15, 25, 10, 20),
-                        (100, 20, 100, 30)]
+                        (100, 20, 100, 30), (100, 30, 101, 30), (101, 30, 102, 30),
+                        (102, 30, 103, 31), (0, 0, 0, 2)]
+    assert fr.screen[30, 100:103].all() and fr.screen[31, 103] and fr.screen[0:3, 0].all()
+    # xterm's line pixels: ordered along the major axis, minor = floor(k d / n)
+    xs, ys = rr.line_pixels(0, 0, 4, 2)
+    assert list(zip(xs, ys)) == [(0, 0), (1, 0), (2, 1), (3, 1), (4, 2)]
+    xs2, ys2 = rr.line_pixels(4, 2, 0, 0)
+    assert sorted(zip(xs2, ys2)) == sorted(zip(xs, ys))
+    with pytest.raises(ValueError, match="unsupported"):
+        rr.read_frames("\x1bP0pC[10]\x1b\\")
 
 
 def scene_frames():

@@ -40,8 +40,13 @@ def test_program_writes_regis_frames(tmp_path):
     run(PROGRAM, {"display": "regis", "output": str(out)})
     frames = rr.read_frames(out.read_text())
     assert len(frames) == 3
-    assert frames[0].lines == [(64, 479, 703, 0), (64, 0, 64, 479)]
-    assert frames[2].lines[1] == (64, 0, 703, 479)
+
+    def undirected(fr):
+        return {tuple(sorted([(a, b), (c, d)])) for a, b, c, d in fr.lines}
+    # the two lines share their end (64, 479): one polyline, in either order
+    assert undirected(frames[0]) == {((64, 479), (703, 0)), ((64, 0), (64, 479))}
+    assert frames[0].positions == 1
+    assert undirected(frames[2]) == {((64, 479), (703, 0)), ((64, 0), (703, 479))}
 
 
 def test_program_writes_xbm_frames(tmp_path):
@@ -68,6 +73,7 @@ def test_displayobj_of_a_loaded_cube_matches_the_golden_frame(tmp_path):
     exactly like the side-2 cube of the golden frame seen from (6,4,3)."""
     from pathlib import Path
 
+    from script_addon.devices.regis import SETUP
     from test_devices_regis import GOLDEN_CUBE
     samples = Path(__file__).parent.parent / "samples" / "data"
     out = tmp_path / "cube.rgs"
@@ -79,4 +85,4 @@ def test_displayobj_of_a_loaded_cube_matches_the_golden_frame(tmp_path):
                       str(samples / "cube_view.s"))
     finally:
         close_display(rt)
-    assert out.read_text() == GOLDEN_CUBE
+    assert out.read_text() == SETUP + GOLDEN_CUBE

@@ -12,7 +12,8 @@ from PIL import Image  # noqa: E402
 
 import regis_reader as rr  # noqa: E402
 from script_addon.bridge.compat import all_fcurves  # noqa: E402
-from script_addon.devices.regis import RegisDevice  # noqa: E402
+from script_addon.devices.regis import SETUP, RegisDevice  # noqa: E402
+from script_addon.devices.replay import split_frames  # noqa: E402
 from script_addon.devices.vs100 import HEIGHT, WIDTH, draw_segments  # noqa: E402
 from script_addon.view.pipeline import Viewing  # noqa: E402
 from script_addon.view.wireframe import wireframe_segments  # noqa: E402
@@ -80,15 +81,21 @@ def expected_regis_frame(x, backface=False):
     dev.clear()
     dev.lines(expected_segments(x, backface))
     dev.flush()
-    return out[0]
+    assert out[0] == SETUP
+    return out[1]
 
 
 def same_lines(a, b, tol=1):
-    """Two ReGIS frames draw the same lines (addresses within ``tol``)."""
-    fa, fb = rr.read_frames(a)[0], rr.read_frames(b)[0]
+    """Two ReGIS frames draw the same lines (addresses within ``tol``), in any
+    order and direction (a rounding apart can chain them differently)."""
+    fa, fb = rr.read_frames(SETUP + a)[0], rr.read_frames(SETUP + b)[0]
     assert fa.erased and fb.erased
     assert len(fa.lines) == len(fb.lines) > 0
-    assert np.abs(np.array(fa.lines) - np.array(fb.lines)).max() <= tol
+    lb = np.array(fb.lines)
+    for line in fa.lines:
+        fwd = np.abs(lb - np.array(line)).max(axis=1)
+        rev = np.abs(lb - np.array(line)[[2, 3, 0, 1]]).max(axis=1)
+        assert min(fwd.min(), rev.min()) <= tol, line
     return len(fa.lines)
 
 
@@ -117,14 +124,15 @@ def test_regis_export_frames_match_the_pipeline(scene, tmp_path):
     out = tmp_path / "anim.rgs"
     assert bpy.ops.script_anim.export_regis(filepath=str(out)) == {"FINISHED"}
     text = out.read_text(encoding="ascii")
-    frames = text.split("\n")[:-1]
+    frames = split_frames(text)
+    assert text.startswith(SETUP)
     assert len(frames) == 3 == len(rr.read_frames(text))     # the scene's range 1..3
     n = same_lines(frames[0], expected_regis_frame(0.0))
     assert n == 12                                           # all cube edges, once
     same_lines(frames[2], expected_regis_frame(2.0))         # frame 3: moved
     assert frames[0] != frames[2]
     # the very text the Script device writes for the same segments
-    assert frames[0] + "\n" == expected_regis_frame(0.0)
+    assert frames[0] == expected_regis_frame(0.0)
 
 
 def test_frame_range_backface_and_restored_frame(scene, tmp_path):
@@ -133,7 +141,7 @@ def test_frame_range_backface_and_restored_frame(scene, tmp_path):
     res = bpy.ops.script_anim.export_regis(filepath=str(out), frame_start=2,
                                            frame_end=5, use_backface=True)
     assert res == {"FINISHED"}
-    frames = out.read_text(encoding="ascii").split("\n")[:-1]
+    frames = split_frames(out.read_text(encoding="ascii"))
     assert len(frames) == 4
     n = same_lines(frames[0], expected_regis_frame(1.0, backface=True))
     assert 6 <= n < 12                                       # the hidden edges culled
@@ -198,8 +206,8 @@ def test_script_program_exports_from_the_script_camera(addon, tmp_path):
     try:
         out = tmp_path / "export.rgs"
         assert bpy.ops.script_anim.export_regis(filepath=str(out)) == {"FINISHED"}
-        exported = out.read_text(encoding="ascii").split("\n")[:-1]
-        drawn = pure_out.read_text(encoding="ascii").split("\n")[:-1]
+        exported = split_frames(out.read_text(encoding="ascii"))
+        drawn = split_frames(pure_out.read_text(encoding="ascii"))
         assert len(exported) == 4 and len(drawn) == 4
         for a, b in zip(exported, drawn):
             assert same_lines(a, b) == 6                     # a tetrahedron

@@ -52,7 +52,8 @@ def terminal_frames(tmp_path, display, output, frames):
 
 
 def regis_frames(path):
-    return path.read_text(encoding="ascii").split("\n")[:-1]
+    from script_addon.devices.replay import split_frames
+    return split_frames(path.read_text(encoding="ascii"))
 
 
 def test_regis_frames_written_once_in_timeline_order(run, tmp_path):

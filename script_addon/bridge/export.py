@@ -149,10 +149,12 @@ def frame_range(scene, frame_start=None, frame_end=None):
 
 
 def export_scene(scene, kind, output, frame_start=None, frame_end=None,
-                 backface=False):
+                 backface=False, mono=False):
     """Draw frames ``frame_start..frame_end`` (default: the scene's range) of
     ``scene`` from its camera into a ``kind`` device ("regis" or "vs100")
     writing to ``output``; the scene is put back on its frame afterwards.
+    ``mono``: regis draws every line white instead of in the nearest VT125
+    colour of the object's colour.
     Returns the closed device (``frames``, and ``paths`` for vs100)."""
     frames = frame_range(scene, frame_start, frame_end)
     camera_params(scene)                      # no camera: fail before any file
@@ -165,6 +167,6 @@ def export_scene(scene, kind, output, frame_start=None, frame_end=None,
             yield camera_view(scene, None, dg, backface), scene_geometry(scene, dg)
 
     try:
-        return export_frames(kind, output, gather())
+        return export_frames(kind, output, gather(), mono=mono)
     finally:
         scene.frame_set(current, subframe=subframe)

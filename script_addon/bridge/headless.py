@@ -205,6 +205,7 @@ def render_main(args, stdout, stderr):
     options = {
         "display": args.display or os.environ.get("SCRIPT_DISPLAY") or "none",
         "output": args.output,
+        "mono": args.mono,
         "set": parse_sets(args.set),
         "path": list(args.path),
         "builtins": list(args.builtins),

@@ -19,7 +19,7 @@ import math
 from ..devices import close_display, open_display
 from ..errors import ScriptRuntimeError
 from ..view.pipeline import view_of
-from ..view.wireframe import wireframe_segments
+from ..view.wireframe import wireframe_colored
 from .registry import builtin
 
 G = "display"
@@ -99,6 +99,6 @@ def displayobj(rt, name):
     world = getattr(rt, "world", None)
     if world is None:
         raise ScriptRuntimeError(f"displayobj: no object named {name!r}")
-    segs = wireframe_segments(view_of(rt), world.geometry(name))
-    dev.lines(segs)
+    segs, colors = wireframe_colored(view_of(rt), world.geometry(name))
+    dev.lines(segs, colors)
     return 0.0

@@ -8,7 +8,9 @@
 The device is chosen by ``options["display"]`` (the command line's
 ``--display``, the Blender panel), else the ``SCRIPT_DISPLAY`` environment
 variable, else ``none``. ``options["output"]`` says where it writes (a ``.rgs``
-file or ``-`` for regis, a folder or a file pattern for vs100).
+file or ``-`` for regis, a folder or a file pattern for vs100);
+``options["mono"]`` (the command line's ``--mono``) draws every regis line in
+one colour (white).
 
 The runtime holds the open device as ``rt.display`` (``None`` when closed);
 :func:`open_display` opens one for ``rt``, :func:`close_display` closes it (call
@@ -50,9 +52,10 @@ def device_kind(options=None, environ=None) -> str:
     return k
 
 
-def open_device(kind, output=None, write=None) -> Device:
+def open_device(kind, output=None, write=None, mono=False) -> Device:
     """Open a device. For regis, ``output`` None or ``"-"`` writes live through
-    ``write`` (default ``sys.stdout``); any other output is a file path."""
+    ``write`` (default ``sys.stdout``); any other output is a file path; ``mono``
+    draws every line white."""
     if kind == "none":
         return NullDevice()
     if kind == "vs100":
@@ -63,14 +66,18 @@ def open_device(kind, output=None, write=None) -> Device:
                 def write(text):
                     sys.stdout.write(text)
                     sys.stdout.flush()
-            return RegisDevice(write)
+            return RegisDevice(write, mono=mono)
         try:
             fh = open(output, "w", encoding="ascii", newline="\n")
         except OSError as exc:
             raise ScriptRuntimeError(
                 f"regis: cannot open {str(output)!r} for writing: {exc.strerror}") \
                 from None
-        return RegisDevice(fh.write, finish=fh.close, flush=fh.flush)
+        try:
+            return RegisDevice(fh.write, finish=fh.close, flush=fh.flush, mono=mono)
+        except BaseException:
+            fh.close()
+            raise
     raise ScriptRuntimeError(f"unknown display {kind!r}; use regis, vs100 or none")
 
 
@@ -79,7 +86,8 @@ def open_display(rt) -> Device:
     options = getattr(rt, "options", None) or {}
     kind = device_kind(options)
     write = getattr(rt, "write", None)
-    dev = open_device(kind, options.get("output"), write)
+    dev = open_device(kind, options.get("output"), write,
+                      mono=bool(options.get("mono")))
     rt.display = dev
     return dev
 

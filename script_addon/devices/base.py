@@ -8,8 +8,13 @@ whole picture), so frames are self-contained whatever the program does between
 them. ``close`` emits a last frame if something was drawn or erased since the
 last flush, then releases the output.
 
-Subclasses implement ``_erase()``, ``_draw(segs)`` (the segments added since the
-last flush, an (m, 4) float array, already clipped), ``_emit()`` and ``_finish()``.
+Every line has a colour, an RGB triple in 0..1 (white unless given: ``displayobj``
+passes each object's ``color``); a device may use it (regis maps it to a writing
+colour) or not (vs100 is one bit per pixel).
+
+Subclasses implement ``_erase()``, ``_draw(segs, colors)`` (the segments added
+since the last flush, an (m, 4) float array, already clipped, and their (m, 3)
+colours), ``_emit()`` and ``_finish()``.
 """
 
 from __future__ import annotations
@@ -23,6 +28,17 @@ DISPLAY_WIDTH = 640.0
 DISPLAY_HEIGHT = 480.0
 _LO = (0.0, 0.0)
 _HI = (DISPLAY_WIDTH, DISPLAY_HEIGHT)
+WHITE = (1.0, 1.0, 1.0)
+
+
+def line_colors(colors, m) -> np.ndarray:
+    """(m, 3) colours from None (white), one RGB triple, or (m, 3) values."""
+    if colors is None:
+        colors = WHITE
+    c = np.asarray(colors, dtype=float)
+    if c.ndim == 1:
+        c = np.broadcast_to(c.reshape(3), (m, 3))
+    return c.reshape(m, 3)
 
 
 class Device:
@@ -47,30 +63,33 @@ class Device:
         self._erase()
         self._dirty = True
 
-    def line(self, x0, y0, x1, y1):
-        """Draw one line in display coordinates."""
-        self.lines(np.array([[x0, y0, x1, y1]], dtype=float))
+    def line(self, x0, y0, x1, y1, color=None):
+        """Draw one line in display coordinates (``color``: RGB, default white)."""
+        self.lines(np.array([[x0, y0, x1, y1]], dtype=float), color)
 
-    def lines(self, segs):
-        """Draw (m, 4) display segments ``x0 y0 x1 y1``; parts off the display are cut."""
+    def lines(self, segs, colors=None):
+        """Draw (m, 4) display segments ``x0 y0 x1 y1``; parts off the display are
+        cut. ``colors``: None (white), one RGB triple or one per segment (m, 3)."""
         self._check()
         segs = np.asarray(segs, dtype=float).reshape(-1, 4)
         if len(segs) == 0:
             return
+        colors = line_colors(colors, len(segs))
         finite = np.all(np.isfinite(segs), axis=1)
-        segs = segs[finite]
-        _, a, b = clip_box(segs[:, :2], segs[:, 2:], _LO, _HI)
+        segs, colors = segs[finite], colors[finite]
+        keep, a, b = clip_box(segs[:, :2], segs[:, 2:], _LO, _HI)
         if len(a):
-            self._pending.append(np.hstack([a, b]))
+            self._pending.append((np.hstack([a, b]), colors[keep]))
             self._dirty = True
 
     def flush(self):
         """Emit one frame showing the whole screen."""
         self._check()
         if self._pending:
-            batch = np.concatenate(self._pending)
+            batch = np.concatenate([p[0] for p in self._pending])
+            colors = np.concatenate([p[1] for p in self._pending])
             self._pending = []
-            self._draw(batch)
+            self._draw(batch, colors)
         self._emit()
         self.frames += 1
         self._dirty = False
@@ -91,7 +110,7 @@ class Device:
     def _erase(self):
         pass
 
-    def _draw(self, segs):
+    def _draw(self, segs, colors):
         pass
 
     def _emit(self):

@@ -14,5 +14,5 @@ class NullDevice(Device):
 
     kind = "none"
 
-    def _draw(self, segs):
+    def _draw(self, segs, colors=None):
         self.lines_drawn = getattr(self, "lines_drawn", 0) + len(segs)

@@ -1,13 +1,21 @@
-"""The DEC VT125 ReGIS device: frames of ReGIS text, live or into a ``.rgs`` file.
+"""The DEC VT125 ReGIS device: a stream of ReGIS text, live or into a ``.rgs`` file.
 
-Each ``flushdisplay`` writes one frame::
+When the display opens (``initdisplay``) the stream starts with its setup::
 
-    ESC P 0 p  S(E)  P[x,y]V[x,y]V[x,y]P[x,y]V[x,y]...  ESC \\  newline
+    ESC P 0 p  S(A[0,0][767,479])S(I0)S(M0(D)1(R)2(Y)3(W))  W(V)W(P1)W(M1)W(I3)  LF  ESC \\
 
-(without the spaces): enter ReGIS, erase the screen, then for every line a
-position ``P[x,y]`` and a vector ``V[x,y]``; a line that starts where the
-previous one ended continues with just ``V[x,y]``. Then leave ReGIS. A newline
-follows every frame, so a ``.rgs`` file holds one frame per line.
+(without the spaces): enter ReGIS, map the whole VT125 address space onto the
+screen, background register 0, the colour map (:mod:`.regis_palette`), overlay
+writing with solid lines and unit pixel vectors; leave ReGIS. Then each
+``flushdisplay`` writes one frame::
+
+    ESC P 0 p  S(E)  W(I n) <lines of colour n>  W(I m) <lines of colour m> ...  LF  ESC \\
+
+erase, then for each writing colour in the order it was first drawn since the
+erase, ``W(I n)`` and its lines in the compact encoding of
+:mod:`.regis_encode`. The line feed is *inside* ReGIS mode, where the terminal
+ignores it: a ``.rgs`` file keeps one frame's commands per line, and nothing
+between frames moves the text cursor or scrolls the screen.
 
 Coordinates are integers of the VT125 address space, 0..767 x 0..479 with y
 downward. Address units are taken as square (as on an emulator that shows the
@@ -25,6 +33,8 @@ from __future__ import annotations
 import numpy as np
 
 from .base import DISPLAY_HEIGHT, DISPLAY_WIDTH, Device
+from .regis_encode import compact_commands, plain_commands
+from .regis_palette import SCREEN_SETUP, WRITE_SETUP, writing_colors
 
 VT_WIDTH = 768
 VT_HEIGHT = 480
@@ -33,7 +43,8 @@ OFFSET_X = ((VT_WIDTH - 1) - DISPLAY_WIDTH * SCALE) / 2.0
 
 ENTER = "\x1bP0p"
 ERASE = "S(E)"
-LEAVE = "\x1b\\"
+LEAVE = "\n\x1b\\"
+SETUP = ENTER + SCREEN_SETUP + WRITE_SETUP + LEAVE
 
 
 def to_vt125(x, y):
@@ -44,51 +55,68 @@ def to_vt125(x, y):
     return np.clip(X, 0, VT_WIDTH - 1), np.clip(Y, 0, VT_HEIGHT - 1)
 
 
-def regis_commands(segs, start=None):
-    """ReGIS ``P[..]V[..]`` text for (m, 4) display segments.
-
-    ``start`` is the current position (X, Y) before them, or None. Returns the
-    text and the position after it.
-    """
+def segments_to_vt125(segs):
+    """(m, 4) display segments -> (m, 4) integer VT125 segments ``X0 Y0 X1 Y1``."""
     segs = np.asarray(segs, dtype=float).reshape(-1, 4)
-    if len(segs) == 0:
-        return "", start
     x0, y0 = to_vt125(segs[:, 0], segs[:, 1])
     x1, y1 = to_vt125(segs[:, 2], segs[:, 3])
-    cont = np.zeros(len(segs), dtype=bool)
-    cont[1:] = (x0[1:] == x1[:-1]) & (y0[1:] == y1[:-1])
-    if start is not None:
-        cont[0] = (x0[0] == start[0]) and (y0[0] == start[1])
-    parts = [f"V[{c},{d}]" if k else f"P[{a},{b}]V[{c},{d}]"
-             for a, b, c, d, k in zip(x0.tolist(), y0.tolist(), x1.tolist(),
-                                      y1.tolist(), cont.tolist())]
-    return "".join(parts), (int(x1[-1]), int(y1[-1]))
+    return np.column_stack([x0, y0, x1, y1])
+
+
+def regis_commands(segs, start=None):
+    """Compact ReGIS commands for (m, 4) display segments of one colour.
+
+    ``start`` is the current position (X, Y) before them, or None. Returns the
+    text and the position after it."""
+    v = segments_to_vt125(segs)
+    return compact_commands(v[:, 0], v[:, 1], v[:, 2], v[:, 3], start)
+
+
+def frame_body(groups, compact=True) -> str:
+    """The commands after ``S(E)`` for ``groups``: (writing register, (m, 4)
+    integer VT125 segments) in drawing order; ``compact=False``: the plain
+    encoding (:func:`.regis_encode.plain_commands`), to compare with."""
+    encode = compact_commands if compact else plain_commands
+    parts = []
+    pos = None
+    for index, v in groups:
+        text, pos = encode(v[:, 0], v[:, 1], v[:, 2], v[:, 3], pos)
+        if text:
+            parts.append(f"W(I{index})" + text)
+    return "".join(parts)
 
 
 class RegisDevice(Device):
-    """ReGIS frames written through ``write(text)``; ``finish()`` runs at close."""
+    """ReGIS written through ``write(text)``: the setup at once, then a frame per
+    flush; ``finish()`` runs at close. ``mono``: every line in white;
+    ``compact=False``: the plain encoding (for comparisons)."""
 
     kind = "regis"
 
-    def __init__(self, write, finish=None, flush=None):
+    def __init__(self, write, finish=None, flush=None, mono=False, compact=True):
         super().__init__()
         self._write = write
         self._finish_cb = finish
         self._flush_cb = flush
-        self._screen = []       # ReGIS text of the lines on the screen
-        self._pos = None
+        self.mono = bool(mono)
+        self.compact = bool(compact)
+        self._groups = {}       # writing register -> [(m, 4) int arrays], first use order
+        self._write(SETUP)
 
     def _erase(self):
-        self._screen = []
-        self._pos = None
+        self._groups = {}
 
-    def _draw(self, segs):
-        text, self._pos = regis_commands(segs, self._pos)
-        self._screen.append(text)
+    def _draw(self, segs, colors=None):
+        v = segments_to_vt125(segs)
+        index = writing_colors(np.ones((len(v), 3)) if colors is None else colors,
+                               self.mono)
+        for i in dict.fromkeys(index.tolist()):
+            self._groups.setdefault(i, []).append(v[index == i])
 
     def frame_text(self) -> str:
         """The text of the frame the next flush writes."""
-        return ENTER + ERASE + "".join(self._screen) + LEAVE + "\n"
+        groups = [(i, np.concatenate(parts)) for i, parts in self._groups.items()]
+        return ENTER + ERASE + frame_body(groups, self.compact) + LEAVE
 
     def _emit(self):
         self._write(self.frame_text())

@@ -146,7 +146,7 @@ class VS100Device(Device):
     def _erase(self):
         self.raster[:] = False
 
-    def _draw(self, segs):
+    def _draw(self, segs, colors=None):
         draw_segments(self.raster, segs)
 
     def _emit(self):

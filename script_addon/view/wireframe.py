@@ -7,7 +7,9 @@ color)``. For every primitive: the edges of its polygons, each shared edge once
 polylines); with backface culling on, only the edges of polygons that face the
 eye; then every edge clipped against the view volume in homogeneous space and
 mapped through the viewport. Output: an (m, 4) array of display segments
-``x0 y0 x1 y1``. All of it is vectorised.
+``x0 y0 x1 y1`` (:func:`wireframe_segments`), and with
+:func:`wireframe_colored` also each segment's colour, its primitive's (m, 3).
+All of it is vectorised.
 
 Backface test: a polygon faces the eye when its Newell normal (outward, from the
 CCW order) points towards the eye: ``dot(N, eye - centroid) > 0``. For a planar
@@ -88,17 +90,19 @@ def unique_edges(polygons, mask=None):
     return np.column_stack([a[first], b[first]])
 
 
-def segments_of(view, verts, edges):
-    """Clip and map the edges (e, 2) of ``verts`` (n, 3): (m, 4) display segments."""
-    if len(edges) == 0:
-        return np.zeros((0, 4))
-    c = view.to_clip(verts)
-    keep, a, b = clip_homogeneous(c[edges[:, 0]], c[edges[:, 1]])
-    if len(a) == 0:
-        return np.zeros((0, 4))
-    pa = view.ndc_to_display(a[:, :2] / a[:, 3:4])
-    pb = view.ndc_to_display(b[:, :2] / b[:, 3:4])
-    return np.hstack([pa, pb])
+def segments_of(view, verts, edges, keep_mask=False):
+    """Clip and map the edges (e, 2) of ``verts`` (n, 3): (m, 4) display segments
+    (and, with ``keep_mask``, which of the e edges they are: a bool mask)."""
+    keep = np.zeros(len(edges), dtype=bool)
+    segs = np.zeros((0, 4))
+    if len(edges):
+        c = view.to_clip(verts)
+        keep, a, b = clip_homogeneous(c[edges[:, 0]], c[edges[:, 1]])
+        if len(a):
+            pa = view.ndc_to_display(a[:, :2] / a[:, 3:4])
+            pb = view.ndc_to_display(b[:, :2] / b[:, 3:4])
+            segs = np.hstack([pa, pb])
+    return (segs, keep) if keep_mask else segs
 
 
 def wireframe_segments(view, parts):
@@ -107,9 +111,16 @@ def wireframe_segments(view, parts):
     Edges are found per primitive; then all primitives are transformed and
     clipped together in one vectorised pass.
     """
-    all_verts, all_edges = [], []
+    return wireframe_colored(view, parts)[0]
+
+
+def wireframe_colored(view, parts):
+    """:func:`wireframe_segments` and the colour of each segment: ``(segs (m, 4),
+    colors (m, 3))``, each segment's the ``color`` of its primitive (white for
+    None)."""
+    all_verts, all_edges, all_colors = [], [], []
     offset = 0
-    for verts, polygons, _color in parts:
+    for verts, polygons, color in parts:
         verts = np.asarray(verts, dtype=float).reshape(-1, 3)
         polygons = list(polygons)
         mask = facing(verts, polygons, view.eye) if view.backface else None
@@ -122,7 +133,12 @@ def wireframe_segments(view, parts):
                 f"{len(verts)} vertices")
         all_verts.append(verts)
         all_edges.append(edges + offset)
+        rgb = (1.0, 1.0, 1.0) if color is None else color
+        all_colors.append(np.broadcast_to(np.asarray(rgb, dtype=float).reshape(3),
+                                          (len(edges), 3)))
         offset += len(verts)
     if not all_edges:
-        return np.zeros((0, 4))
-    return segments_of(view, np.concatenate(all_verts), np.concatenate(all_edges))
+        return np.zeros((0, 4)), np.zeros((0, 3))
+    segs, keep = segments_of(view, np.concatenate(all_verts),
+                             np.concatenate(all_edges), keep_mask=True)
+    return segs, np.concatenate(all_colors)[keep]
