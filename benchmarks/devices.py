@@ -8,6 +8,12 @@
    .rgs file), vs100 (a temporary folder of XBM files).
 2. The vectorised projection (``Viewing.project``) against a per-vertex Python
    loop doing the same arithmetic; prints the speed-up (target >= 10x).
+3. The ReGIS stream of the thesis's demo, ``samples/dm.s`` (its own
+   ``displayobj`` frames, as ``--display regis`` writes them): bytes, ``P``
+   and ``V`` commands per frame in the compact encoding and in the plain one
+   the device used before (the same lines, measured in the same run), and the
+   seconds a frame takes on a serial line at 9,600 and 19,200 baud (10 bits a
+   character). Target: at most 1,500 bytes per frame on average.
 
 Prints ratios only as information; nothing here asserts a timing.
 """
@@ -27,7 +33,11 @@ sys.path.insert(0, ROOT)
 import numpy as np  # noqa: E402
 
 from timing import best as _best  # noqa: E402  (benchmarks/timing.py)
+import script_addon.devices as devices  # noqa: E402
 from script_addon.devices import open_device  # noqa: E402
+from script_addon.devices.regis import RegisDevice  # noqa: E402
+from script_addon.devices.replay import split_stream  # noqa: E402
+from script_addon.runtime.interp import Runtime  # noqa: E402
 from script_addon.view.pipeline import Viewing  # noqa: E402
 from script_addon.view.wireframe import unique_edges, wireframe_segments  # noqa: E402
 
@@ -100,6 +110,73 @@ def python_project(view, pts):
 best = _best
 
 
+class TwinRegis(RegisDevice):
+    """The compact device; every call is repeated on a plain one."""
+
+    def __init__(self, write, mono=False):
+        self.plain_out = []
+        self.plain = RegisDevice(self.plain_out.append, mono=mono, compact=False)
+        super().__init__(write, mono=mono)
+
+    def clear(self):
+        self.plain.clear()
+        super().clear()
+
+    def lines(self, segs, colors=None):
+        self.plain.lines(segs, colors)
+        super().lines(segs, colors)
+
+    def flush(self):
+        self.plain.flush()
+        super().flush()
+
+
+def demo_streams():
+    """The compact and the plain ReGIS streams of samples/dm.s."""
+    samples = os.path.join(ROOT, "samples")
+    twins, out = [], []
+    real = devices.open_device
+
+    def open_twin(kind, output=None, write=None, mono=False):
+        twins.append(TwinRegis(write, mono))
+        return twins[-1]
+
+    devices.open_device = open_twin
+    try:
+        rt = Runtime(out=out.append, err=lambda s: None,
+                     options={"display": "regis", "no_signals": True})
+        rt.load_builtins_file(os.path.join(samples, "script_builtins.py"))
+        rt.current_dir = samples
+        path = os.path.join(samples, "dm.s")
+        with open(path, encoding="utf-8") as fh:
+            rt.run_source(fh.read(), path)
+        rt.close()
+    finally:
+        devices.open_device = real
+    return "".join(out), "".join(twins[0].plain_out)
+
+
+def stream_stats(text):
+    setup, frames = split_stream(text)
+    n = len(frames)
+    size = sum(map(len, frames)) / n
+    p = sum(f.count("P[") for f in frames) / n          # not the P of ESC P
+    v = sum(f.count("V") for f in frames) / n
+    return n, size, p, v, len(setup)
+
+
+def demo_report():
+    compact, plain = demo_streams()
+    (n, c, cp, cv, setup), (_, p, pp, pv, _) = stream_stats(compact), stream_stats(plain)
+    print(f"dm.s ReGIS stream: {n} frames (+ a {setup}-byte setup)")
+    for name, size, ps, vs in (("plain", p, pp, pv), ("compact", c, cp, cv)):
+        print(f"  {name:8s} {size:7.0f} bytes/frame  {ps:5.1f} P  {vs:5.1f} V   "
+              f"{size * 10 / 9600:5.2f} s/frame at 9600 baud, "
+              f"{size * 10 / 19200:5.2f} s at 19200")
+    print(f"  compact is {100 * (1 - c / p):.0f}% smaller "
+          f"(target <= 1500 bytes/frame: {'met' if c <= 1500 else 'NOT met'})")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--frames", type=int, default=300)
@@ -125,6 +202,7 @@ def main():
     t_np = best(lambda: v.project(pts))
     print(f"projection of {len(pts)} points: numpy {t_np * 1e3:.2f} ms, "
           f"Python loop {t_py * 1e3:.1f} ms, speed-up {t_py / t_np:.0f}x (target >= 10x)")
+    demo_report()
 
 
 if __name__ == "__main__":

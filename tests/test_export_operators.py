@@ -225,3 +225,19 @@ def test_export_of_a_wide_render_is_letterboxed(scene, tmp_path):
     ys = np.array(fr.lines)[:, [1, 3]]
     # 640 x 360 centred: VT125 rows of display y 60..420
     assert ys.min() >= math.floor(479 - 420 * 479 / 480) and ys.max() <= 479 - 59
+
+
+def test_regis_export_colours_and_monochrome(scene, tmp_path):
+    """The object's Color picks the nearest VT125 writing colour (red: register
+    1); Monochrome draws the same pixels in register 3 only."""
+    scene.objects["Cube"].color = (0.8, 0.1, 0.05, 1.0)
+    colour, mono = tmp_path / "colour.rgs", tmp_path / "mono.rgs"
+    for path, flag in ((colour, False), (mono, True)):
+        assert bpy.ops.script_anim.export_regis(filepath=str(path), frame_start=1,
+                                                frame_end=2, use_mono=flag) == {"FINISHED"}
+    fc = rr.read_frames(colour.read_text(encoding="ascii"))
+    fm = rr.read_frames(mono.read_text(encoding="ascii"))
+    assert len(fc) == len(fm) == 2
+    for c, m in zip(fc, fm):
+        assert set(c.colors) == {1} and set(m.colors) == {3} and len(c.lines) == 12
+        assert np.array_equal(c.lit(), m.lit())
