@@ -129,3 +129,11 @@ def test_the_demo_in_colour_and_with_mono(tmp_path, monkeypatch):
         assert np.array_equal(c.lit(), m.lit())
         counts = {k: c.colors.count(k) for k in (1, 2, 3)}
         assert counts[1] > 50 and counts[2] >= 12 and counts[3] > 20
+
+
+@pytest.mark.skipif(not Path("/dev/full").exists(), reason="needs /dev/full")
+def test_a_full_disk_is_a_script_error_not_a_traceback():
+    from script_addon.devices import open_device
+    from script_addon.errors import ScriptRuntimeError
+    with pytest.raises(ScriptRuntimeError, match="regis: cannot write the stream"):
+        open_device("regis", "/dev/full")

@@ -73,10 +73,13 @@ def open_device(kind, output=None, write=None, mono=False) -> Device:
             raise ScriptRuntimeError(
                 f"regis: cannot open {str(output)!r} for writing: {exc.strerror}") \
                 from None
-        try:
+        try:                     # the device writes the stream's setup at once
             return RegisDevice(fh.write, finish=fh.close, flush=fh.flush, mono=mono)
         except BaseException:
-            fh.close()
+            try:
+                fh.close()
+            except OSError:
+                pass             # the error being raised says it already
             raise
     raise ScriptRuntimeError(f"unknown display {kind!r}; use regis, vs100 or none")
 

@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import ScriptRuntimeError
 from .base import DISPLAY_HEIGHT, DISPLAY_WIDTH, Device
 from .regis_encode import compact_commands, plain_commands
 from .regis_palette import SCREEN_SETUP, WRITE_SETUP, writing_colors
@@ -101,7 +102,17 @@ class RegisDevice(Device):
         self.mono = bool(mono)
         self.compact = bool(compact)
         self._groups = {}       # writing register -> [(m, 4) int arrays], first use order
-        self._write(SETUP)
+        self._send(SETUP)
+
+    def _send(self, text):
+        """Write ``text`` and flush; an OS error (a full disk) is a Script error."""
+        try:
+            self._write(text)
+            if self._flush_cb is not None:
+                self._flush_cb()
+        except OSError as exc:
+            raise ScriptRuntimeError(
+                f"regis: cannot write the stream: {exc.strerror}") from None
 
     def _erase(self):
         self._groups = {}
@@ -119,9 +130,7 @@ class RegisDevice(Device):
         return ENTER + ERASE + frame_body(groups, self.compact) + LEAVE
 
     def _emit(self):
-        self._write(self.frame_text())
-        if self._flush_cb is not None:
-            self._flush_cb()
+        self._send(self.frame_text())
 
     def _finish(self):
         if self._finish_cb is not None:
