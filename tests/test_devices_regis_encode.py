@@ -30,6 +30,11 @@ def test_unique_segments_drop_repeats_and_covered_points():
             (0, 0, 5, 5), (1, 2, 3, 4)]
     assert unique_segments(*arrays(segs)) == [((0, 0), (5, 5)), ((9, 9), (9, 9)),
                                               ((1, 2), (3, 4))]
+    # far outside the address space (another packing of the keys): the same
+    big = [(a * 10**6 - 7, b * 10**6, c * 10**6 - 7, d * 10**6) for a, b, c, d in segs]
+    assert unique_segments(*arrays(big)) == [
+        ((a * 10**6 - 7, b * 10**6), (c * 10**6 - 7, d * 10**6))
+        for (a, b), (c, d) in [((0, 0), (5, 5)), ((9, 9), (9, 9)), ((1, 2), (3, 4))]]
 
 
 def test_polylines_are_the_fewest_and_reverse_segments():

@@ -36,8 +36,6 @@ import numpy as np
 DIGITS = {(1, 0): "0", (1, -1): "1", (0, -1): "2", (-1, -1): "3",
           (-1, 0): "4", (-1, 1): "5", (0, 1): "6", (1, 1): "7"}
 
-_KEY = 1 << 20          # packs an address (X, Y) into one int: X * _KEY + Y
-
 
 def plain_commands(x0, y0, x1, y1, start=None):
     """The plain encoding of integer segments (lists or arrays).
@@ -60,15 +58,22 @@ def unique_segments(x0, y0, x1, y1):
     x0, y0, x1, y1 = (np.asarray(v, dtype=np.int64).ravel() for v in (x0, y0, x1, y1))
     if len(x0) == 0:
         return []
-    pa = x0 * _KEY + y0
-    pb = x1 * _KEY + y1
+    xs, ys = np.concatenate([x0, x1]), np.concatenate([y0, y1])
+    xs, ys = xs - xs.min(), ys - ys.min()
+    span = int(ys.max()) + 1
+    keys = xs * span + ys                    # each point one int, in order
+    pa, pb = keys[:len(x0)], keys[len(x0):]
     lo, hi = np.minimum(pa, pb), np.maximum(pa, pb)
     point = pa == pb
     ends = np.concatenate([pa[~point], pb[~point]])
     keep = ~point | ~np.isin(pa, ends)
     idx = np.nonzero(keep)[0]
-    _, first = np.unique(np.column_stack([lo[idx], hi[idx]]), axis=0,
-                         return_index=True)
+    n_keys = int(keys.max()) + 1
+    if n_keys < 3 << 30:                     # one int per pair fits in int64
+        _, first = np.unique(lo[idx] * n_keys + hi[idx], return_index=True)
+    else:
+        _, first = np.unique(np.column_stack([lo[idx], hi[idx]]), axis=0,
+                             return_index=True)
     idx = idx[np.sort(first)]
     return [((a, b), (c, d)) for a, b, c, d in
             zip(x0[idx].tolist(), y0[idx].tolist(), x1[idx].tolist(), y1[idx].tolist())]
