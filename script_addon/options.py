@@ -53,6 +53,7 @@ def run_options(args):
         "display": args.display or os.environ.get("SCRIPT_DISPLAY") or "none",
         "output": args.output,
         "output_granted": True,     # named by the user: an untrusted program may write it
+        "mono": bool(getattr(args, "mono", False)),
         "set": parse_sets(args.set),
         "path": list(args.path),
     }

@@ -28,6 +28,7 @@ import sys
 from pathlib import Path
 
 from ..errors import ScriptError, ScriptSyntaxError
+from ..formats.shp import clear_cache as clear_shape_cache
 from ..options import parse_sets
 from ..runtime.interp import DEFAULT_BUDGET, Runtime
 from ..runtime.userlib import USER_BUILTINS
@@ -156,6 +157,7 @@ def collect(path, args, last_frame):
             rt.load_builtins_file(f)
             builtins.append((os.path.basename(f), Path(f).read_bytes()))
     reads = set()
+    clear_shape_cache()       # a shape read earlier in this process is read again, and seen
     _record_reads(reads)
     try:
         rt.run_file(path)
