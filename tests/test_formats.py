@@ -136,7 +136,8 @@ def test_prm_good_files():
 
 
 BAD_PRM = [
-    ("shape tet.shp\ncolour 1 0 0\n", "unknown attribute 'colour'", 2, 1),
+    ("shape tet.shp\nlabel \"open\n", "quoted string is not closed", 2, 7),
+    ("shape tet.shp\n\"mass\" 1\n", "expected an attribute name", 2, 1),
     ("# no shape\ncolor 1 0 0\n", "needs a 'shape FILE.shp' line", 1, 1),
     ("", "needs a 'shape FILE.shp' line", 1, 1),
     ("shape nothere.shp\n", "cannot find the shape file 'nothere.shp'", 1, 7),
@@ -149,7 +150,8 @@ BAD_PRM = [
     ("shape tet.shp\ncolor 1 0 1.5\n", "between 0 and 1, found 1.5", 2, 11),
     ("shape tet.shp\n  shape tet.shp\n", "attribute 'shape' given twice (first at "
      "line 1)", 2, 3),
-    ("3 tet.shp\n", "unknown attribute '3'", 1, 1),
+    ("3 tet.shp\n", "expected an attribute name (a word), found '3'", 1, 1),
+    ("shape tet.shp\nmass 1\nmass 2\n", "attribute 'mass' given twice", 3, 1),
 ]
 
 
@@ -273,10 +275,10 @@ def test_obj_malformed(text, msg, line, col):
 
 
 def test_obj_error_in_a_primitive_file_points_into_that_file(tmp_path):
-    write(tmp_path, "p.prm", "shape " + str(DATA / "tet.shp") + "\nshine 1\n")
+    write(tmp_path, "p.prm", "shape " + str(DATA / "tet.shp") + "\ncolor 1 0 2\n")
     e = err_of(parse_obj, "a:\nb (p.prm)\n[a b]\n", tmp_path / "x.obj")
-    assert e.file == str(tmp_path / "p.prm") and (e.line, e.col) == (2, 1)
-    assert "unknown attribute 'shine'" in e.message
+    assert e.file == str(tmp_path / "p.prm") and (e.line, e.col) == (2, 11)
+    assert "between 0 and 1, found 2" in e.message
 
 
 def test_obj_primitive_found_through_resolver(tmp_path):

@@ -422,7 +422,8 @@ def test_builtins_are_registered_with_their_signatures():
     sigs = {b.name: b.sig for b in BUILTINS if b.group == "objects"}
     assert sigs == {"ldobj": "s", "delobj": "s", "aliasobj": "s s", "cpyobj": "s s",
                     "groupobj": "s s+", "attachobj": "s s", "detachobj": "s s",
-                    "setobj": "s s r*", "getobj": "s s"}
+                    "setobj": "s s r*", "getobj": "s s", "objattr": "s s r?",
+                    "objattrs": "s s", "ikchain": "s s a a? a? a?"}
     assert all(b.rt and b.returns == "r" for b in BUILTINS if b.group == "objects")
 
 

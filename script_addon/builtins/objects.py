@@ -1,10 +1,14 @@
 """Object built-ins (SPEC section 8): load, delete, alias, copy, group,
-attach, detach, set and get. Each one calls ``rt.world`` (a
+attach, detach, set and get; the free attributes of primitives (SPEC §17).
+Each one calls ``rt.world`` (a
 :class:`~script_addon.scene.model.World`); ``displayobj`` lives with the
 display built-ins."""
 
 from __future__ import annotations
 
+from ..errors import ScriptRuntimeError
+from ..scene import attributes
+from ..scene.ik import ikchain as solve_chain
 from .registry import builtin
 
 GROUP = "objects"
@@ -58,7 +62,8 @@ def detachobj(rt, joint, obj):
 
 
 @builtin("setobj", "s s r*", "Set a parameter of an object: px py pz pxyz rx ry "
-         "rz rxyz sx sy sz sxyz visible color.", GROUP)
+         "rz rxyz sx sy sz sxyz visible color (clamped into the object's bounds).",
+         GROUP)
 def setobj(rt, name, param, *values):
     rt.world.setobj(name, param, *values)
     return 0.0
@@ -68,3 +73,32 @@ def setobj(rt, name, param, *values):
          "pz rx ry rz sx sy sz visible.", GROUP)
 def getobj(rt, name, param):
     return float(rt.world.getobj(name, param))
+
+
+@builtin("objattr", "s s r?", "Value I (default 0) of the free attribute ATTR of a "
+         "primitive's .prm file, as a real.", GROUP)
+def objattr(rt, name, attr, i=0.0):
+    return attributes.number(rt.world.lookup(name), attr, i)
+
+
+@builtin("objattrs", "s s", "The text of the free attribute ATTR of a primitive's "
+         ".prm file (its values separated by blanks).", GROUP, returns="s")
+def objattrs(rt, name, attr):
+    return attributes.text(rt.world.lookup(name), attr)
+
+
+@builtin("ikchain", "s s a a? a? a?", "ikchain(root, effector, goal [, iterations]) "
+         "(goal a vector or three reals): turn the free rotation axes of the joints "
+         "from ROOT down to EFFECTOR, within their bounds, so that the effector's "
+         "origin approaches the goal (damped least squares, at most ITERATIONS "
+         "steps, default 100); the remaining distance.", GROUP)
+def ikchain(rt, root, effector, *args):
+    if args and isinstance(args[0], tuple):
+        goal, rest = args[0], args[1:]
+    else:
+        goal, rest = args[:3], args[3:]
+    if len(goal) != 3 or len(rest) > 1 or not all(
+            isinstance(v, float) for v in (*goal, *rest)):
+        raise ScriptRuntimeError("ikchain takes (root, effector, goal [, iterations]) "
+                                 "with the goal a vector or three reals")
+    return solve_chain(rt.world, root, effector, goal, *rest)

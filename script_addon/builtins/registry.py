@@ -8,13 +8,13 @@ calls against the signature, the runtime binds the functions, and
 Signature language (space separated parameter kinds)::
 
     r  real          s  string        k  track (track or tkptr)
-    e  event         a  any value
+    e  event         a  any value     v  vector (a 3-tuple of floats)
     X?  optional     X*  zero or more  X+  one or more (last parameter only)
 
 A built-in whose ``rt`` flag is true receives the running
 :class:`~script_addon.runtime.interp.Runtime` as its first argument; the
 others are plain functions of their Script arguments. Every built-in returns a
-float or a str.
+float, a str or (kind ``v``) a vector, a tuple of three floats.
 """
 
 from __future__ import annotations
@@ -22,8 +22,9 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 
-KINDS = {"r": "real", "s": "string", "k": "track", "e": "event", "a": "any"}
-_PARAM = re.compile(r"^([rskea])([?*+]?)$")
+KINDS = {"r": "real", "s": "string", "k": "track", "e": "event", "a": "any",
+         "v": "vector"}
+_PARAM = re.compile(r"^([rskeav])([?*+]?)$")
 
 
 @dataclass(frozen=True)

@@ -46,8 +46,13 @@ def is_integer(text: str) -> bool:
     return bool(_INTEGER.match(text))
 
 
-def tokenize(text: str, punct: str = "", hash_marks: bool = False) -> list:
-    """Split ``text`` into :class:`Token` objects, dropping comments."""
+def tokenize(text: str, punct: str = "", hash_marks: bool = False,
+             quotes: bool = False) -> list:
+    """Split ``text`` into :class:`Token` objects, dropping comments. With
+    ``quotes``, ``"a quoted string"`` (on one line, ``#`` inside it is not a
+    comment) is one token of kind ``"string"`` whose text is the string
+    without its quotes; a string left open at the end of its line is a token
+    of kind ``"unclosed"``."""
     tokens = []
     for lineno, line in enumerate(text.splitlines(), start=1):
         i, n = 0, len(line)
@@ -68,6 +73,13 @@ def tokenize(text: str, punct: str = "", hash_marks: bool = False) -> list:
             if c in punct:
                 tokens.append(Token(c, c, lineno, i + 1))
                 i += 1
+            elif quotes and c == '"':
+                j = line.find('"', i + 1)
+                if j < 0:
+                    tokens.append(Token("unclosed", line[i + 1:], lineno, i + 1))
+                    break
+                tokens.append(Token("string", line[i + 1:j], lineno, i + 1))
+                i = j + 1
             else:
                 j = i
                 while j < n and not line[j].isspace() and line[j] not in punct \

@@ -10,7 +10,10 @@ gives one bracketed structure::
     [arm link1 [elbow link2]]     # struct: '[' JOINT object... ']'  object: PRIM | struct
 
 ``trans`` is ``# x y z``, ``rot`` is ``@ rx ry rz`` (degrees, Euler XYZ; stored
-in radians) and ``scale`` is ``$ sx sy sz``. A ``#`` is a translation when it
+in radians) and ``scale`` is ``$ sx sy sz``. After them, ``{ PARAM lo hi ... }``
+bounds components of the local transform (motion constraints, SPEC §17):
+``PARAM`` is one of ``px py pz rx ry rz sx sy sz``, rotations in degrees
+(stored in radians); ``lo == hi`` locks the component. A ``#`` is a translation when it
 follows a declaration's name on the same line and is followed by a number;
 otherwise it starts a comment. Every name is unique, every name in the
 structure is declared and used exactly once, every declaration is used, and
@@ -29,7 +32,11 @@ from .files import read_text, resolve
 from .lexer import Reader, tokenize
 from .prm import PrimData, read_prm
 
-PUNCT = ":()[]@$"
+PUNCT = ":()[]@${}"
+#: bound parameter -> (transform attribute, component)
+BOUND_PARAMS = {f"{p}{a}": (attr, i) for p, attr in (("p", "loc"), ("r", "rot"),
+                                                    ("s", "scale"))
+                for i, a in enumerate("xyz")}
 MARKS = {"#": "translation", "@": "rotation", "$": "scale"}
 
 _WAVEFRONT_NUMERIC = {"v", "vn", "vt", "vp"}
@@ -51,6 +58,7 @@ class Decl:
     scale: tuple = (1.0, 1.0, 1.0)
     file: str | None = None
     prim: PrimData | None = None
+    bounds: dict = field(default_factory=dict)   # "ry" -> (lo, hi), radians for r*
     line: int = 0
     col: int = 0
 
@@ -191,7 +199,56 @@ class _Parser:
                 decl.rot = tuple(math.radians(v) for v in values)
             else:
                 decl.scale = tuple(values)
+        if self.peek() is not None and self.peek().kind == "{":
+            decl.bounds = self.bounds(decl)
         self.decls[name.text] = decl
+
+    def bounds(self, decl):
+        """``{ PARAM lo hi ... }`` after a declaration's transforms."""
+        open_tok = self.take()
+        out, where = {}, {}
+        while True:
+            tok = self.take()
+            if tok is None:
+                raise self.err(None, f"the bounds of '{decl.name}' are not closed: "
+                                     f"missing '}}' for the '{{' at line "
+                                     f"{open_tok.line}, column {open_tok.col}")
+            if tok.kind == "}":
+                break
+            if tok.kind != "word" or tok.text not in BOUND_PARAMS:
+                raise self.err(tok, f"expected a bound 'PARAM lo hi' (PARAM one of "
+                                    f"{' '.join(BOUND_PARAMS)}) or '}}', found "
+                                    f"'{tok.text}'")
+            if tok.text in out:
+                raise self.err(tok, f"'{tok.text}' is bounded twice for "
+                                    f"'{decl.name}' (first at column "
+                                    f"{where[tok.text].col})")
+            lims = []
+            for which in ("lower", "upper"):
+                vt = self.take()
+                if vt is None or vt.kind in "{}":
+                    raise self.err(vt, f"'{tok.text}' needs a lower and an upper "
+                                       f"bound")
+                lims.append((self.rd.number(vt, f"the {which} bound of "
+                                                f"'{tok.text}'"), vt))
+            (lo, _), (hi, hi_tok) = lims
+            if lo > hi:
+                raise self.err(hi_tok, f"the upper bound of '{tok.text}' ({hi:g}) "
+                                       f"is below its lower bound ({lo:g})")
+            attr, i = BOUND_PARAMS[tok.text]
+            if attr == "rot":
+                lo, hi = math.radians(lo), math.radians(hi)
+            value = getattr(decl, attr)[i]
+            if not lo - 1e-9 <= value <= hi + 1e-9:
+                shown = math.degrees(value) if attr == "rot" else value
+                raise self.err(tok, f"'{decl.name}' has {tok.text} = {shown:g}, "
+                                    f"outside its bounds {lims[0][0]:g} .. "
+                                    f"{lims[1][0]:g}")
+            out[tok.text] = (lo, hi)
+            where[tok.text] = tok
+        if not out:
+            raise self.err(open_tok, f"empty bounds '{{ }}' for '{decl.name}'")
+        return out
 
     def use(self, tok):
         if tok.text not in self.decls:

@@ -4,6 +4,8 @@ A ``.prm`` is a list of ``attribute value...`` lines::
 
     shape sphere.shp         # required: the polygonal shape file
     color 0.9 0.2 0.1        # optional: r g b, each 0..1 (default 1 1 1)
+    mass 2.5                 # any other NAME value...: a free attribute
+    label "the red ball"     # (numbers, words or "quoted strings")
 
 The shape file is looked for next to the ``.prm`` first, then through the
 resolver (the runtime's ``find_data``).
@@ -20,13 +22,15 @@ from .lexer import Reader, token_lines, tokenize
 from .shp import ShapeData, read_shp
 
 DEFAULT_COLOR = (1.0, 1.0, 1.0)
-ATTRIBUTES = ("shape", "color")
+ATTRIBUTES = ("shape", "color")     # the attributes with a fixed meaning
 
 
 @dataclass(eq=False)
 class PrimData:
     """A primitive: its ``shape``, ``color`` (r, g, b) and the raw ``attrs``
-    (attribute -> tuple of value strings) as written in ``path``."""
+    (attribute -> tuple of value strings, quoted strings without their
+    quotes; every line of the file, ``shape`` and ``color`` included) as
+    written in ``path``."""
 
     shape: ShapeData
     color: tuple = DEFAULT_COLOR
@@ -40,11 +44,14 @@ def parse_prm(text: str, path="<primitive>", resolver=None) -> PrimData:
     attrs, where = {}, {}
     color = DEFAULT_COLOR
     shape_tok = None
-    for toks in token_lines(tokenize(text)):
+    for toks in token_lines(tokenize(text, quotes=True)):
         name = toks[0]
-        if name.kind != "word" or name.text not in ATTRIBUTES:
-            raise rd.error(name, f"unknown attribute '{name.text}' (a primitive "
-                                 f"file knows: {', '.join(ATTRIBUTES)})")
+        bad = next((t for t in toks if t.kind == "unclosed"), None)
+        if bad is not None:
+            raise rd.error(bad, "the quoted string is not closed on its line")
+        if name.kind != "word":
+            raise rd.error(name, f"expected an attribute name (a word), found "
+                                 f"'{name.text}'")
         if name.text in attrs:
             first = where[name.text]
             raise rd.error(name, f"attribute '{name.text}' given twice (first at "
@@ -55,7 +62,7 @@ def parse_prm(text: str, path="<primitive>", resolver=None) -> PrimData:
                 at = values[1] if len(values) > 1 else name
                 raise rd.error(at, "'shape' takes one file name")
             shape_tok = values[0]
-        else:  # color
+        elif name.text == "color":
             if len(values) != 3:
                 at = values[3] if len(values) > 3 else (values[-1] if values else name)
                 raise rd.error(at, f"'color' takes 3 numbers 'r g b', found "
@@ -68,6 +75,7 @@ def parse_prm(text: str, path="<primitive>", resolver=None) -> PrimData:
                                         f"found {tok.text}")
                 rgb.append(v)
             color = tuple(rgb)
+        # any other attribute is free: kept as written, read by objattr
         attrs[name.text] = tuple(t.text for t in values)
         where[name.text] = name
 

@@ -787,6 +787,9 @@ class Compiler:
             if n < b.min_args or (b.max_args is not None and n > b.max_args):
                 raise self.error(e, f"built-in '{name}' takes {b.arity_text()} "
                                     f"argument{'s' if b.arity_text() != '1' else ''}, not {n}")
+            if b.returns == "v" or "v" in b.sig.split():   # vectors: issue 12
+                raise self.error(e, f"built-in '{name}' works with vectors, "
+                                    f"which this version cannot hold yet")
             args = []
             for i, a in enumerate(e.args):
                 kind = b.kind_of_arg(i)

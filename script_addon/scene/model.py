@@ -23,15 +23,14 @@ from __future__ import annotations
 
 import math
 import os
-from typing import NamedTuple
 
 import numpy as np
 
 from ..errors import AccessDenied, ScriptRuntimeError
-from ..formats import DEFAULT_COLOR, CompoundData, PrimData, read_obj, read_prm
-from .transforms import local_matrix, transform_points
-
-JOINT, PRIM = "joint", "prim"
+from ..formats import CompoundData, PrimData, read_obj, read_prm
+from .bounds import clamp, node_bounds
+from .node import JOINT, PRIM, Geometry, Node, WorldEvent, WorldSnapshot
+from .transforms import transform_points
 
 # parameter -> (attribute, component index or None for all three, value count)
 PARAMS = {
@@ -48,85 +47,6 @@ PARAM_NAMES = " ".join(PARAMS)
 #: the transform parameters, which setobj sets on a fast path
 _TRANSFORM = {k: v for k, v in PARAMS.items() if v[0] in ("loc", "rot", "scale")}
 EVENT_LIMIT = 10000  # beyond this many undrained events, keep one "reset"
-
-
-class Node:
-    """One joint or primitive. ``parent`` is a Node or None, ``children`` a
-    list of Nodes; ``loc``, ``rot`` (radians) and ``scale`` are 3-tuples of
-    floats; ``shape`` is a ShapeData for primitives, None for joints;
-    ``source`` is the file the node was loaded from (None for groups)."""
-
-    __slots__ = ("id", "name", "kind", "parent", "children", "loc", "rot", "scale",
-                 "visible", "color", "shape", "source")
-
-    def __init__(self, id, name, kind, loc=(0.0, 0.0, 0.0), rot=(0.0, 0.0, 0.0),
-                 scale=(1.0, 1.0, 1.0), visible=True, color=DEFAULT_COLOR,
-                 shape=None, source=None):
-        self.id = id
-        self.name = name
-        self.kind = kind
-        self.parent = None
-        self.children = []
-        self.loc = tuple(float(v) for v in loc)
-        self.rot = tuple(float(v) for v in rot)
-        self.scale = tuple(float(v) for v in scale)
-        self.visible = bool(visible)
-        self.color = tuple(float(v) for v in color)
-        self.shape = shape
-        self.source = source
-
-    def walk(self):
-        """This node and all its descendants, parents before children."""
-        stack = [self]
-        while stack:
-            node = stack.pop()
-            yield node
-            stack.extend(reversed(node.children))
-
-    def ancestors(self):
-        node = self.parent
-        while node is not None:
-            yield node
-            node = node.parent
-
-    def local_matrix(self) -> np.ndarray:
-        return local_matrix(self.loc, self.rot, self.scale)
-
-    def _state(self):
-        return (self.name, self.kind, self.parent.id if self.parent else None,
-                self.loc, self.rot, self.scale, self.visible, self.color,
-                self.shape, self.source)
-
-    def __repr__(self):
-        return f"Node({self.id}, {self.name!r}, {self.kind})"
-
-
-class WorldEvent(NamedTuple):
-    """A structure change: ``kind`` is ``"created"``, ``"deleted"``,
-    ``"reparented"``, ``"aliased"`` / ``"unaliased"`` (``name`` is the alias
-    added or removed; only ``restore`` removes aliases) or ``"reset"``
-    (too many changes: resync everything; ``id`` is 0). ``parent`` is the
-    parent's id (None for a root) for created/reparented."""
-
-    kind: str
-    id: int
-    name: str = ""
-    parent: int | None = None
-
-
-class Geometry(NamedTuple):
-    """One visible primitive in world coordinates."""
-
-    verts: np.ndarray       # (n, 3)
-    polygons: list          # tuples of indices into verts
-    color: tuple            # (r, g, b)
-
-
-class WorldSnapshot(NamedTuple):
-    """Opaque copy of the world state (see :meth:`World.snapshot`)."""
-
-    records: tuple
-    names: dict
 
 
 def _local_find(name, ext):
@@ -156,6 +76,7 @@ class World:
         self._next_id = 1
         self.dirty: set = set()       # ids whose transform/visibility/colour changed
         self._events: list = []
+        self.contact = None           # the last objcollision hit (meshcollision.Contact)
 
     # ----------------------------------------------------------- lookup
     def __contains__(self, name) -> bool:
@@ -284,7 +205,7 @@ class World:
         """A new root primitive ``name`` made from ``prim``."""
         self._check_new_name(name)
         return self._new_node(name, PRIM, shape=prim.shape, color=prim.color,
-                              source=source or prim.path)
+                              source=source or prim.path, attrs=prim.attrs)
 
     def add_compound(self, data: CompoundData, source=None) -> Node:
         """A new root object built from a compound object's structure."""
@@ -298,9 +219,10 @@ class World:
         def build(item, parent):
             name = item if isinstance(item, str) else item.joint
             d = data.decls[name]
-            state = dict(loc=d.loc, rot=d.rot, scale=d.scale, source=source)
+            state = dict(loc=d.loc, rot=d.rot, scale=d.scale, source=source,
+                         bounds=node_bounds(d.bounds))
             if d.kind == PRIM:
-                state.update(shape=d.prim.shape, color=d.prim.color)
+                state.update(shape=d.prim.shape, color=d.prim.color, attrs=d.prim.attrs)
             node = self._new_node(name, d.kind, parent, **state)
             if not isinstance(item, str):
                 for sub in item.items:
@@ -416,7 +338,8 @@ class World:
         def copy(n, parent):
             c = self._new_node(plan[n.id], n.kind, parent, loc=n.loc, rot=n.rot,
                                scale=n.scale, visible=n.visible, color=n.color,
-                               shape=n.shape, source=n.source)
+                               shape=n.shape, source=n.source, attrs=n.attrs,
+                               bounds=n.bounds)
             for ch in n.children:
                 copy(ch, c)
             return c
@@ -489,15 +412,17 @@ class World:
                 x, y, z = values
                 if (x.__class__ is float and y.__class__ is float and z.__class__ is float
                         and (x - x) + (y - y) + (z - z) == 0.0):
-                    setattr(node, attr, values)
+                    setattr(node, attr, values if node.bounds is None
+                            else clamp(node.bounds, attr, values))
                     self.dirty.add(node.id)
                     return
             else:
                 v = values[0]
                 if v.__class__ is float and v - v == 0.0:
                     a, b, c = getattr(node, attr)
-                    setattr(node, attr, (v, b, c) if index == 0 else
-                            (a, v, c) if index == 1 else (a, b, v))
+                    new = (v, b, c) if index == 0 else (a, v, c) if index == 1 else (a, b, v)
+                    setattr(node, attr, new if node.bounds is None
+                            else clamp(node.bounds, attr, new))
                     self.dirty.add(node.id)
                     return
         spec = PARAMS.get(param)
@@ -528,7 +453,7 @@ class World:
                 cur = list(getattr(node, attr))
                 cur[index] = vals[0]
                 new = tuple(cur)
-            setattr(node, attr, new)
+            setattr(node, attr, clamp(node.bounds, attr, new))
             self.dirty.add(node.id)
 
     def getobj(self, name, param) -> float:
@@ -555,7 +480,7 @@ class World:
         """The whole world state; cheap (shapes are shared, not copied)."""
         recs = tuple((n.id, n._state(), tuple(c.id for c in n.children))
                      for n in self._nodes.values())
-        return WorldSnapshot(recs, dict(self._names))
+        return WorldSnapshot(recs, dict(self._names), self.contact)
 
     def restore(self, snap: WorldSnapshot):
         """Return to a snapshot. Emits the structure events that turn the
@@ -575,7 +500,7 @@ class World:
                 node = Node(nid, state[0], state[1])
                 created.append(nid)
             (node.name, node.kind, _p, node.loc, node.rot, node.scale, node.visible,
-             node.color, node.shape, node.source) = state
+             node.color, node.shape, node.source, node.attrs, node.bounds) = state
             nodes[nid] = node
         for nid, state, children in snap.records:
             node = nodes[nid]
@@ -584,6 +509,7 @@ class World:
         old_names = self._names
         self._nodes = nodes
         self._names = dict(snap.names)
+        self.contact = snap.contact
         self._next_id = max([self._next_id] + [i + 1 for i in nodes])
 
         new_ids = set(created)
