@@ -42,7 +42,7 @@ STEP_TWO_LATE_IMPORTS = {
 }
 MAX_LINES = 600
 STEP_TWO_LONG = {"script_addon/lang/compiler.py", "script_addon/bridge/fcurve_tracks.py",
-                 "script_addon/bridge/mirror.py", "script_addon/scene/model.py"}
+                 "script_addon/bridge/mirror.py"}
 
 
 # ---------------------------------------------------------------------------
