@@ -41,8 +41,7 @@ STEP_TWO_LATE_IMPORTS = {
     ("script_addon.runtime.interp", "script_addon.tracks"),
 }
 MAX_LINES = 600
-STEP_TWO_LONG = {"script_addon/lang/compiler.py", "script_addon/bridge/fcurve_tracks.py",
-                 "script_addon/bridge/mirror.py"}
+STEP_TWO_LONG = {"script_addon/lang/compiler.py", "script_addon/bridge/fcurve_tracks.py"}
 
 
 # ---------------------------------------------------------------------------

@@ -87,7 +87,7 @@ def test_malformed_file_is_an_error_with_position_and_leaves_nothing(addon, tmp_
     if case == "shp":
         target, text, where = "bad.shp", "shp\n3 1\n0 0 0\n1 0 zero\n0 1 0\n3 0 1 2\n", ":4:5:"
     elif case == "prm":
-        target, text, where = "bad.prm", "shape tri.shp\ncolour 1 0 0\n", ":2:1:"
+        target, text, where = "bad.prm", "shape tri.shp\ncolor 1 0 0 0\n", ":2:13:"
     elif case == "obj":
         # the error is in a .shp the object's .prm names: its own position
         (tmp_path / "bad.shp").write_text("shp\n3 1\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n")

@@ -29,20 +29,13 @@ The Mirror only ever deletes objects that carry its own program key.
 
 from __future__ import annotations
 
-import os
-
 import bpy
 from mathutils import Matrix, Quaternion
 
 from ..scene.model import JOINT, PARAMS, World
-
-PROP_PROGRAM = "script_program"
-PROP_NAME = "script_name"
-PROP_NODE = "script_node"
-PROP_SHAPE = "script_shape"
-PROP_ADOPTED = "script_adopted"
-PROP_BAKED = "script_baked"
-MATERIAL = "Script Object Color"
+from .constraints import apply_node
+from .meshdata import (MATERIAL, PROP_ADOPTED, PROP_BAKED, PROP_NAME, PROP_NODE,  # noqa: F401
+                       PROP_PROGRAM, PROP_SHAPE, _alive, _remove_orphan_meshes, shape_mesh)
 
 
 # --------------------------------------------------------------------------
@@ -114,17 +107,6 @@ def give_back(obj, forget=True):
     obj.color = tuple(rec["color"])
     if forget:
         del obj[PROP_ADOPTED]
-
-
-def _alive(ref):
-    """``ref`` if it still refers to a Blender data-block, else None."""
-    if ref is None:
-        return None
-    try:
-        ref.name
-    except ReferenceError:
-        return None
-    return ref
 
 
 # --------------------------------------------------------------------------
@@ -234,37 +216,6 @@ class BlenderWorld(World):
 
 
 # --------------------------------------------------------------------------
-# Shared data
-
-
-def object_color_material():
-    """One shared material whose base colour is the object's colour."""
-    mat = bpy.data.materials.get(MATERIAL)
-    if mat is not None:
-        return mat
-    mat = bpy.data.materials.new(MATERIAL)
-    if mat.node_tree is None:       # Blender 4.x: node trees are opt-in
-        mat.use_nodes = True
-    tree = mat.node_tree
-    bsdf = next((n for n in tree.nodes if n.type == "BSDF_PRINCIPLED"), None)
-    if bsdf is not None:
-        info = tree.nodes.new("ShaderNodeObjectInfo")
-        tree.links.new(info.outputs["Color"], bsdf.inputs["Base Color"])
-    return mat
-
-
-def _remove_orphan_meshes():
-    for me in list(bpy.data.meshes):
-        if PROP_SHAPE in me and me.users == 0:
-            bpy.data.meshes.remove(me)
-
-
-def shape_key(shape):
-    """The identity of a shape's mesh: its file, or the shape object."""
-    return shape.path or f"shape-{id(shape)}"
-
-
-# --------------------------------------------------------------------------
 # The mirror
 
 
@@ -359,22 +310,7 @@ class Mirror:
 
     # ------------------------------------------------------------ objects
     def _mesh(self, shape):
-        key = shape_key(shape)
-        me = _alive(self._meshes.get(key))
-        if me is not None:
-            return me
-        for me in bpy.data.meshes:
-            if me.get(PROP_SHAPE) == key:
-                self._meshes[key] = me
-                return me
-        me = bpy.data.meshes.new(os.path.splitext(os.path.basename(key))[0] or "shape")
-        me.from_pydata([tuple(v) for v in shape.vertices], [],
-                       [tuple(p) for p in shape.polygons])
-        me.update()
-        me[PROP_SHAPE] = key
-        me.materials.append(object_color_material())
-        self._meshes[key] = me
-        return me
+        return shape_mesh(shape, self._meshes)
 
     def _find_adopted(self, name):
         obj = bpy.data.objects.get(name)
@@ -417,6 +353,7 @@ class Mirror:
         obj[PROP_NODE] = node.id
         if obj.rotation_mode != "XYZ":
             obj.rotation_mode = "XYZ"
+        apply_node(obj, node)          # free attributes and bounds (SPEC §17)
         self.objects[node.id] = obj
         return obj
 
