@@ -156,3 +156,16 @@ def test_unknown_step_is_a_usage_error(tmp_path):
     assert proc.returncode == 2
     assert "unknown step 'bogus'" in proc.stderr
     assert not folder.exists()                           # nothing ran
+
+
+def test_contact_sheet_picks_include_the_given_frame():
+    from script_addon.bridge.movie import pick_frames
+    files = [f"frame_{i:04d}.png" for i in range(1, 206)]
+    even = pick_frames(files, 12)
+    assert len(even) == 12 and even[0] == files[0] and even[-1] == files[-1]
+    picks = pick_frames(files, 12, ["frame_0084.png"])
+    assert "frame_0084.png" in picks and len(picks) == 12
+    assert picks == sorted(picks) and picks[0] == files[0] and picks[-1] == files[-1]
+    assert len(set(even) - set(picks)) == 1          # one sampled frame gave way
+    assert pick_frames(files, 12, ["frame_0999.png"]) == even   # not rendered: ignored
+    assert pick_frames(files[:3], 12, ["frame_0002.png"]) == files[:3]

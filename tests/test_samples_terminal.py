@@ -132,7 +132,10 @@ def free_flight(p, g, lo, hi, r):
         if np.allclose(d2, [0, 0, g], atol=1e-9):
             free.append(f)
             continue
-        reach = np.linalg.norm(p[f + 1] - p[f]) + np.linalg.norm(p[f] - p[f - 1])
+        # the chords of the two steps, and what a path bent by gravity can
+        # reach beyond them (a low bounce comes back up to its height)
+        reach = np.linalg.norm(p[f + 1] - p[f]) + np.linalg.norm(p[f] - p[f - 1]) \
+            + abs(g)
         gap = min(np.min(p[f] - lo - r), np.min(hi - r - p[f]))
         assert gap <= reach + 1e-6, f"frame {f}: not ballistic and {gap} from any wall"
     return free
@@ -353,7 +356,8 @@ def test_ex7_arm_reaches_reachable_goals_and_points_at_the_others():
 # ----------------------------------------------------------------- the demo
 def demo_probe(rt, root):
     w = rt.world
-    return pos(rt, "ball"), link_tip(w, "link2"), rt.G["v_pz"].marks()[-1][1]
+    return (pos(rt, "ball"), link_tip(w, "link2"), rt.G["v_pz"].marks()[-1][1],
+            pos(rt, "part2"))
 
 
 @pytest.fixture(scope="module")
@@ -379,11 +383,22 @@ def test_dm_arm_grasps_lifts_and_throws_the_ball(demo):
                      for f in range(int(keys[-1]) + 1)])
     ball = np.array([r[0] for r in rec])
     hand = np.array([r[1] for r in rec])
+    elbow = np.array([r[3] for r in rec])
+    r = ball_radius(rt.world)
+    assert r == pytest.approx(1.0) and rt.G["v_radius"] == 1.0   # objattr of ball.prm
+    r = rt.G["v_radius"]
     rest = np.array([0, 0, -9])
-    assert np.allclose(hand[:len(path)], path, atol=1e-6)     # the hand follows the path
+    # the hand follows the path one radius before it, along link2: it holds
+    # the ball by its surface, facing the centre
+    along = (hand - elbow) / np.linalg.norm(hand - elbow, axis=1)[:, None]
+    held = hand + r * along
+    assert np.allclose(held[:len(path)], path, atol=1e-6)
     assert np.allclose(ball[:grasp + 1], rest)                # the ball waits on the floor
-    assert np.allclose(hand[grasp], rest, atol=1e-6)          # the grasp
-    assert np.allclose(ball[grasp + 1:release], hand[grasp + 1:release], atol=1e-6)
+    assert np.allclose(held[grasp], rest, atol=1e-6)          # the grasp
+    assert np.linalg.norm(hand[grasp] - rest) == pytest.approx(r)   # on the surface
+    assert np.allclose(ball[grasp + 1:release], held[grasp + 1:release], atol=1e-6)
+    assert np.allclose(np.linalg.norm(ball[grasp + 1:release] - hand[grasp + 1:release],
+                                      axis=1), r)
     assert ball[grasp + 1:release, 2].max() > 0               # lifted
     marks = np.array([[v[0] for _, v in k.marks()] for k in (lx, ly, lz)]).T
     v = marks[-2] - marks[-3]                                 # the throw
@@ -522,3 +537,53 @@ def test_tools_demo_runs_dm_into_out(tmp_path):
     assert demo_tool.main(["--out", str(tmp_path), "--frames", "3"]) == 0
     assert len(rr.read_frames((tmp_path / "dm.rgs").read_text())) == 3
     assert len(list((tmp_path / "vs100").glob("frame_*.xbm"))) == 3
+
+
+# ------------------------------------------- the demo as Figure 3-1 tells it
+def test_dm_runs_untrusted_without_python_builtins_and_every_wall_hit_is_in_view():
+    """dm.s collides with the room through objcollision against the room
+    object itself: it runs untrusted, with no script_builtins.py, and every
+    wall the ball touches is a wall the camera shows (not a cut-away one)."""
+    contacts, balls = [], []
+
+    def after(rt, root, count):
+        hit = rt.world.contact
+        if hit is not None and (not contacts or contacts[-1][1] is not hit):
+            contacts.append((count, hit))
+        balls.append(pos(rt, "ball"))
+
+    out = []
+    rt = Runtime(out=out.append, err=out.append, trusted=False,
+                 options={"display": "none", "after_cycle": after,
+                          "frames": MAX_FRAMES, "no_signals": True})
+    rt.current_dir = str(SAMPLES)
+    rt.run_source((SAMPLES / "dm.s").read_text(), str(SAMPLES / "dm.s"))
+    assert "".join(out) == ""
+    assert not any(k.startswith("b_collision") or k.startswith("b_newtraj") for k in rt.G)
+    w = rt.world
+    walls = [(c, h) for c, h in contacts if abs(h.normal[2]) < 0.5]
+    floors = [(c, h) for c, h in contacts if h.normal[2] > 0.5]
+    assert walls and len(floors) >= 8
+    for _, h in walls:                              # only the far wall x = -20
+        assert np.allclose(h.normal, (1, 0, 0)) and h.point[0] == pytest.approx(-20)
+    hidden = {n for n in ("room_wall_xp", "room_wall_yp") if not w.effective_visible(n)}
+    assert hidden == {"room_wall_xp", "room_wall_yp"}   # the cut-away: never hit
+    assert w.effective_visible("room_wall_xn")
+    view = rt.view
+    pts = np.array([h.point for _, h in walls] + [balls[c - 1] for c, _ in walls])
+    clip = view.to_clip(pts)
+    assert np.all(clip[:, 3] > 0)
+    ndc = clip[:, :2] / clip[:, 3:4]
+    assert np.all(np.abs(ndc) < 1.0), ndc           # inside the camera's picture
+    # the demo tool finds that frame for its contact sheet
+    spec = importlib.util.spec_from_file_location("demo_tool2", ROOT / "tools" / "demo.py")
+    demo_tool = importlib.util.module_from_spec(spec)
+    sys.modules["demo_tool2"] = demo_tool
+    try:
+        spec.loader.exec_module(demo_tool)
+    finally:
+        del sys.modules["demo_tool2"]
+    run = demo_tool.terminal_run()
+    assert run["wall_contact"] == walls[0][0]
+    assert run["frames"] == len(balls)
+    assert balls[walls[0][0] - 1][0] < -20 + 1 + 2      # the ball is at the wall then

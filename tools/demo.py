@@ -13,7 +13,9 @@ the command it runs and the files it wrote:
    headless frame by frame, ``out/frames/frame_NNNN.png`` (and the motion file
    ``out/frames/motion.json``).
 4. ``mp4``: those frames encoded by Blender's FFmpeg, ``out/dm.mp4``.
-5. ``sheet``: a contact sheet of the sequence like Figure 3-1, ``out/dm_sheet.png``.
+5. ``sheet``: a contact sheet of the sequence like Figure 3-1, ``out/dm_sheet.png``
+   (twelve frames sampled evenly, one of them the frame in which the ball
+   first hits a wall).
 
 A step is a name, a one-line description and a function
 ``fn(ctx) -> [paths written]``, listed in :data:`STEPS`.
@@ -99,16 +101,36 @@ def step_render(ctx: Context) -> list:
     return sorted(folder.glob("frame_*.png")) + [folder / "motion.json"]
 
 
-def _play_length() -> int:
-    """How many frames the demo plays before it stops by itself."""
+def terminal_run(frames=None) -> dict:
+    """The demo in the terminal interpreter, untrusted and without user
+    Python built-ins (dm.s needs none): how many frames it plays before it
+    stops by itself (``frames``), and the frame of the ball's first contact
+    with a wall (``wall_contact``: the first cycle in which an objcollision
+    hit a face whose normal is horizontal; None if none). Cycle F is frame F,
+    as in the render."""
     import io
     sys.path.insert(0, str(ROOT))
     from script_addon.runtime.interp import Runtime
-    rt = Runtime(out=io.StringIO().write, options={"no_signals": True})
+    seen = {"contact": None, "wall": None}
+
+    def after(rt, root, count):
+        hit = rt.world.contact
+        if hit is not None and hit is not seen["contact"]:
+            seen["contact"] = hit
+            if seen["wall"] is None and abs(hit.normal[2]) < 0.5:
+                seen["wall"] = count
+    options = {"no_signals": True, "after_cycle": after}
+    if frames is not None:
+        options["frames"] = frames
+    rt = Runtime(out=io.StringIO().write, options=options, trusted=False)
     rt.current_dir = str((ROOT / PROGRAM).parent)
-    rt.load_builtins_file(ROOT / "samples" / "script_builtins.py")
     rt.run_file(ROOT / PROGRAM)
-    return max(1, rt.frames_played)
+    return {"frames": max(1, rt.frames_played), "wall_contact": seen["wall"]}
+
+
+def _play_length() -> int:
+    """How many frames the demo plays before it stops by itself."""
+    return terminal_run()["frames"]
 
 
 def _bpy_step(code: str, *args) -> None:
@@ -129,11 +151,15 @@ def step_mp4(ctx: Context) -> list:
 
 
 def step_sheet(ctx: Context) -> list:
-    """A contact sheet of the rendered sequence, like the thesis's Figure 3-1."""
+    """A contact sheet of the rendered sequence, like the thesis's Figure 3-1,
+    with the frame of the ball's first wall contact among its pictures."""
     path = ctx.out / "dm_sheet.png"
+    contact = terminal_run(ctx.frames)["wall_contact"]
+    include = f"frame_{contact:04d}.png" if contact is not None else ""
     _bpy_step("import sys; from script_addon.bridge.movie import contact_sheet; "
-              "contact_sheet(sys.argv[1], sys.argv[2], columns=4, count=12)",
-              ctx.out / "frames", path)
+              "contact_sheet(sys.argv[1], sys.argv[2], columns=4, count=12, "
+              "include=[n for n in sys.argv[3:] if n])",
+              ctx.out / "frames", path, include)
     return [path]
 
 

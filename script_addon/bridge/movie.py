@@ -55,13 +55,40 @@ def encode_mp4(folder, out_path, fps=24):
     return out_path
 
 
-def contact_sheet(folder, out_path, columns=4, count=12, thumb_width=320, border=4):
-    """A grid of ``count`` frames sampled evenly from ``folder``; returns the path."""
+def pick_frames(files, count, include=()):
+    """``count`` names of ``files`` (in order) sampled evenly, first and last
+    included; each name of ``include`` that is in ``files`` replaces the
+    nearest sampled one that is not itself included (so a sheet can show a
+    given moment, e.g. the first wall contact of the demo)."""
+    count = min(count, len(files))
+    idx = [round(i * (len(files) - 1) / max(count - 1, 1)) for i in range(count)]
+    fixed = set()
+    for name in include:
+        if name not in files:
+            continue
+        want = files.index(name)
+        if want in idx:
+            fixed.add(want)
+            continue
+        free = [k for k in range(len(idx)) if idx[k] not in fixed]
+        if not free:
+            break
+        k = min(free, key=lambda k: (abs(idx[k] - want), k))
+        idx[k] = want
+        fixed.add(want)
+    return [files[i] for i in sorted(set(idx))]
+
+
+def contact_sheet(folder, out_path, columns=4, count=12, thumb_width=320, border=4,
+                  include=()):
+    """A grid of ``count`` frames sampled evenly from ``folder`` (with the
+    frame files named in ``include``, see :func:`pick_frames`); returns the
+    path."""
     files = _frames(folder)
     if not files:
         raise ValueError(f"no PNG frames in {folder}")
-    count = min(count, len(files))
-    picks = [files[round(i * (len(files) - 1) / max(count - 1, 1))] for i in range(count)]
+    picks = pick_frames(files, count, include)
+    count = len(picks)
     thumbs = []
     for name in picks:
         img = bpy.data.images.load(os.path.join(folder, name), check_existing=False)

@@ -1,6 +1,7 @@
 """Collision built-ins (group "collision"): pscollision (a sphere against a
 plane), objcollision / colnormal / colpoint (a sphere against an object's
-polygons) and sscollision (two spheres), SPEC §8 and §17.
+polygons; colnormalc / colpointc their components as reals) and sscollision
+(two spheres), SPEC §8 and §17.
 
 Points are vectors (3-tuples of floats) or three reals in a row; the last
 ``objcollision`` hit is kept in ``rt.world.contact`` (part of the world's
@@ -95,6 +96,24 @@ def colnormal(rt):
          "objcollision that hit.", GROUP, returns="v")
 def colpoint(rt):
     return _contact(rt, "colpoint").point
+
+
+def _component(who, vec, i):
+    if not (float(i).is_integer() and 0 <= i <= 2):
+        raise ScriptRuntimeError(f"{who}: component {i:g} is not 0, 1 or 2 (x, y, z)")
+    return float(vec[int(i)])
+
+
+@builtin("colnormalc", "r", "Component I (0 x, 1 y, 2 z) of colnormal(), for programs "
+         "without vectors.", GROUP)
+def colnormalc(rt, i):
+    return _component("colnormalc", _contact(rt, "colnormalc").normal, i)
+
+
+@builtin("colpointc", "r", "Component I (0 x, 1 y, 2 z) of colpoint(), for programs "
+         "without vectors.", GROUP)
+def colpointc(rt, i):
+    return _component("colpointc", _contact(rt, "colpointc").point, i)
 
 
 @builtin("sscollision", "a a a a a a a*",
