@@ -106,9 +106,11 @@ class _Chain:
         return pos, cols
 
 
-def _descend(ch, state, theta, lo, hi, goal, free_n, iterations, scale):
-    """Projected damped least squares from ``theta``: (theta, distance)."""
-    pos, cols = ch.solve_state(state(theta))
+def _descend(evaluate, theta, lo, hi, goal, iterations, scale):
+    """Projected damped least squares from ``theta``: (theta, distance).
+    ``evaluate(theta)`` is (effector position, 3 x n Jacobian)."""
+    free_n = len(theta)
+    pos, cols = evaluate(theta)
     err = goal - pos
     dist = float(np.linalg.norm(err))
     lam = 0.1 * scale
@@ -127,7 +129,7 @@ def _descend(ch, state, theta, lo, hi, goal, free_n, iterations, scale):
                 break
             active &= ~blocked
         trial = np.clip(theta + step, lo, hi)
-        t_pos, t_cols = ch.solve_state(state(trial))
+        t_pos, t_cols = evaluate(trial)
         t_err = goal - t_pos
         t_dist = float(np.linalg.norm(t_err))
         if t_dist < dist:
@@ -170,30 +172,25 @@ def ikchain(world, root, effector, goal, iterations=100) -> float:
             rs[j][k] = float(v)
         return rs
 
-    def columns(theta):
+    def evaluate(theta):
         pos, cols = ch.solve_state(state(theta))
-        return pos, np.column_stack([cols[j][k] for j, k in free]) if free else None
+        return pos, np.column_stack([cols[j][k] for j, k in free])
 
-    class _Cols:                       # solve_state with the free columns only
-        @staticmethod
-        def solve_state(rs):
-            pos, cols = ch.solve_state(rs)
-            return pos, np.column_stack([cols[j][k] for j, k in free])
-
-    theta = np.clip(np.array([rots[j][k] for j, k in free]), lo, hi)
     if not free:
-        return float(np.linalg.norm(goal - columns(theta)[0]))
+        return float(np.linalg.norm(goal - ch.solve_state(rots)[0]))
+    theta = np.clip(np.array([rots[j][k] for j, k in free]), lo, hi)
     scale = max(1.0, float(np.linalg.norm(goal - ch.base[:3, 3])),
                 sum(float(np.linalg.norm(n.loc)) for n in chain) + float(
                     np.linalg.norm(ch.tip[:3])))
-    best, best_dist = _descend(_Cols, state, theta, lo, hi, goal, len(free),
-                               int(iterations), scale)
+    best, best_dist = _descend(evaluate, theta, lo, hi, goal, int(iterations), scale)
+    # restarts: uniform over the bounds, a full turn where a side is open
+    low = np.where(np.isfinite(lo), lo, np.minimum(-math.pi, hi))
+    high = np.where(np.isfinite(hi), hi, np.maximum(math.pi, lo))
     rng = np.random.default_rng(0)
     for _ in range(RESTARTS if iterations else 0):
         if best_dist <= RESTART_TOL * scale:
             break
-        seed = rng.uniform(np.maximum(lo, -math.pi), np.minimum(hi, math.pi))
-        cand, dist = _descend(_Cols, state, seed, lo, hi, goal, len(free),
+        cand, dist = _descend(evaluate, rng.uniform(low, high), lo, hi, goal,
                               int(iterations), scale)
         if dist < best_dist - 1e-12 * scale:
             best, best_dist = cand, dist
