@@ -14,6 +14,12 @@
  * user Python built-ins: it runs untrusted.
  *
  * Run:  python -m script_addon samples/balls.s
+ *
+ * Differences from the thesis text, and why: the thesis has no such example
+ * (its section 4.2 lists general collision detection among the features to
+ * come); the program is new. Without the language's vectors and arrays
+ * (SPEC section 14) each ball is six reals, and one set of globals holds
+ * the ball being moved.
  */
 
 real g = -0.03;                 /* gravity, units per frame squared */

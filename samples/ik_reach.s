@@ -12,6 +12,11 @@
  * which names the method only.
  *
  * Run:  python -m script_addon samples/ik_reach.s
+ *
+ * Differences from the thesis text, and why: the thesis has no such example
+ * (its section 4.2 announces the method as being developed); the program is
+ * new, written with the built-in ikchain of SPEC section 17. The arm is the
+ * thesis's, the bounds and the hand joint are arm_ik.obj's.
  */
 
 real miss;                      /* what ikchain left, in the last frame */

@@ -39,7 +39,13 @@ def test_worked_example_numbers():
 
 def test_every_track_and_collision_builtin_is_documented():
     text = DOC.read_text()
-    names = [b.name for b in BUILTINS if b.group in ("tracks", "collision")]
+    names = [b.name for b in BUILTINS if b.group == "tracks"] + ["pscollision"]
     assert len(names) == 14
     for name in names:
         assert f"`{name}(" in text, name
+    # the collision of objects (SPEC §17) is documented with the objects
+    objects_md = (DOC.parent / "objects.md").read_text()
+    others = [b.name for b in BUILTINS if b.group == "collision" and b.name != "pscollision"]
+    assert len(others) == 6
+    for name in others:
+        assert f"`{name}(" in objects_md or f"`{name}`" in objects_md, name

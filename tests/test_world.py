@@ -424,7 +424,8 @@ def test_builtins_are_registered_with_their_signatures():
                     "groupobj": "s s+", "attachobj": "s s", "detachobj": "s s",
                     "setobj": "s s r*", "getobj": "s s", "objattr": "s s r?",
                     "objattrs": "s s", "ikchain": "s s a a? a? a?"}
-    assert all(b.rt and b.returns == "r" for b in BUILTINS if b.group == "objects")
+    assert all(b.rt and b.returns == ("s" if b.name == "objattrs" else "r")
+               for b in BUILTINS if b.group == "objects")
 
 
 # ------------------------------------------------------------ geometry
