@@ -12,7 +12,8 @@ import importlib
 from ..script_addon import bridge
 
 #: Family modules in registration order (e.g. "run", "export").
-MODULES: tuple[str, ...] = ("io_export", "preferences", "run", "controls", "io_import", "bake", "tracks", "io_trk")
+MODULES: tuple[str, ...] = ("io_export", "preferences", "run", "controls", "io_import", "bake", "tracks", "io_trk",
+                            "overlay")
 
 _modules = [importlib.import_module("." + name, __name__) for name in MODULES]
 

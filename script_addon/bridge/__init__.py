@@ -42,7 +42,8 @@ import bpy
 
 #: Names of the bridge's family modules (``script_addon/bridge/NAME.py``),
 #: registered in this order by :func:`register`. Add one line per module.
-MODULES: tuple[str, ...] = ("handlers", "ui_state", "console", "cli_command", "fcurve_tracks")
+MODULES: tuple[str, ...] = ("handlers", "ui_state", "console", "cli_command", "fcurve_tracks",
+                            "overlay")
 
 
 def _load(names, package):

@@ -32,6 +32,7 @@ import collections
 import bpy
 
 from ..errors import ScriptError, ScriptSyntaxError
+from ..interface.waiting import WaitForInput
 from ..runtime import events as _events
 from ..runtime.interp import Runtime
 from . import camera as _camera
@@ -89,6 +90,7 @@ class Session:
         self.mirror = None
         self.world = None
         self._muted = False
+        self.waiting = None           # the WaitForInput the program holds at, or None
 
     # -------------------------------------------------------------- setup
     @property
@@ -156,6 +158,7 @@ class Session:
         self.error = None
         self.error_reported = False
         self.paused = False
+        self.waiting = None
         self.frame0 = scene.frame_start if self._frame0 is None else int(self._frame0)
         self.done = self.high = 0
         self.checkpoints.clear()
@@ -217,6 +220,8 @@ class Session:
             return False
         _fcurve_tracks.before_seek(self)   # take in Graph Editor edits first
         target = self.cycles_for(frame)
+        if self.waiting is not None:       # a wait holds the program at its cycle
+            target = min(target, self.waiting.cycle)
         restored = False
         if target < self.done:
             i = bisect.bisect_right(self._keys, target) - 1
@@ -229,6 +234,9 @@ class Session:
             if self.done < target:
                 restored = restored or not sync
                 self.rt.call_guarded(self._cycles, target)
+        except WaitForInput as w:
+            restored = True
+            ok = self._hold(w)
         except ScriptError as e:
             self._fail(e)
             ok = False
@@ -266,11 +274,31 @@ class Session:
             if self.done % every == 0:
                 self._checkpoint()
 
+    def _hold(self, wait):
+        """A wait without an answer in cycle ``wait.cycle``: go back to the end
+        of the cycle before and hold there (:attr:`waiting`) until the UI
+        answers (script_addon/bridge/ui_waits.py); True unless that fails.
+        The output of the waiting cycle up to the wait is not printed again."""
+        self.waiting = wait
+        self.high = max(self.high, wait.cycle + 1)
+        i = bisect.bisect_right(self._keys, wait.cycle) - 1
+        k = self._keys[max(i, 0)]
+        self.rt.restore(self.checkpoints[k])
+        self.done = k
+        try:
+            self.rt.call_guarded(self._cycles, wait.cycle)
+        except ScriptError as e:
+            self._fail(e)
+            return False
+        return True
+
     def replay(self, target, fresh=()):
         """Run forward to ``target`` cycles from the current state, printing
         again the output of the ``fresh`` roots; a Script error pauses."""
         try:
             self.rt.call_guarded(self._cycles, target, {id(r) for r in fresh})
+        except WaitForInput as w:
+            self._hold(w)
         except ScriptError as e:
             self._fail(e)
         finally:

@@ -35,13 +35,14 @@ import types
 
 import bpy
 from bpy.app.handlers import persistent
-from bpy.props import (CollectionProperty, EnumProperty, FloatProperty, PointerProperty,
-                       StringProperty)
+from bpy.props import (BoolProperty, CollectionProperty, EnumProperty, FloatProperty,
+                       PointerProperty, StringProperty)
 from bpy.types import PropertyGroup
 
 from ..builtins import ui as pure_ui
 from ..errors import ScriptRuntimeError
 from . import add_handler, remove_handler, session as S
+from .ui_waits import AreaInputs, hold_timeline
 
 DISPLAYS = (
     ("DEFAULT", "Default", "The display device chosen in the add-on preferences"),
@@ -137,6 +138,9 @@ class SCRIPT_ANIM_PG_settings(PropertyGroup):
                            description="Where the display writes: a .rgs file for ReGIS, "
                                        "a folder for VS100 (empty: next to the .blend)")
     controls: CollectionProperty(type=SCRIPT_ANIM_PG_control)
+    overlay: BoolProperty(name="Interface Overlay", default=True,
+                          description="Draw the program's screen areas (menus, dials, bars, "
+                                      "plots, the prompt) over the 3D Viewport")
 
 
 classes = (SCRIPT_ANIM_PG_control, SCRIPT_ANIM_PG_settings)
@@ -209,11 +213,13 @@ def record(history, cycle, value):
     history[:] = [(c, v) for c, v in history if c < cycle] + [(cycle, value)]
 
 
-class BlenderUI(pure_ui.TerminalUI):
-    """Control values from the scene, locators from real positions (see module doc)."""
+class BlenderUI(AreaInputs, pure_ui.TerminalUI):
+    """Control values from the scene, locators from real positions (see module doc);
+    the screen areas' inputs and waits come from :class:`AreaInputs`."""
 
     def __init__(self, rt, session):
         super().__init__(rt)
+        self._areas_init()
         self.sets = {}                # --set is the terminal's; Blender has the panel
         self.session = session
         self.values = {}              # name -> history of float or str values
@@ -303,11 +309,29 @@ class BlenderUI(pure_ui.TerminalUI):
             self.values[name] = [(0, value)]
         else:
             record(hist, d, value)
+        self.answer(name, value)         # the answer of a wait_value / wait_text
 
     def press(self, name):
         """The panel's button ``name`` was pressed: 1 during the next cycle."""
         d = self._changed_at()
         self.presses[name] = [c for c in self.presses.get(name, []) if c < d] + [d]
+        self.answer(name, 1.0)           # the answer of a wait_button
+
+    def _find_item(self, name):
+        scene = self.scene
+        return find_item(scene, self.session.key, name) if scene is not None else None
+
+    @staticmethod
+    def _store_quiet(item, value):
+        """Write a stored control value without its update recording a change."""
+        global _quiet
+        if item is None:
+            return
+        _quiet += 1
+        try:
+            item.value = value
+        finally:
+            _quiet -= 1
 
     def check_locators(self):
         """Record locators that moved since they were last sampled; True if any.
@@ -430,6 +454,9 @@ def check_locators(scene=None):
 def on_frame_change_post(scene, depsgraph=None):
     try:
         check_locators(scene)
+        for sess in S.sessions_of(scene):
+            if sess.waiting is not None:
+                hold_timeline(sess)
         tag_redraw()
     except Exception as e:  # noqa: BLE001 - never raise into Blender
         print(f"Script: internal error in the panel update: {type(e).__name__}: {e}")

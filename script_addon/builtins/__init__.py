@@ -11,7 +11,7 @@ import importlib
 from .registry import BUILTINS, Builtin, builtin  # noqa: F401
 
 GROUPS = ("io", "mathlib", "events", "tracks", "collision", "objects", "viewing",
-          "display", "ui")
+          "display", "ui", "areas")
 
 for _g in GROUPS:
     try:

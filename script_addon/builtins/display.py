@@ -10,6 +10,9 @@ While ``rt.options["mute_display"]`` is true (a bool, or a callable asked at
 each call), every display built-in does nothing and cannot fail: Blender
 sessions set it while they re-run cycles whose frames were already written
 (seeking backward), as they mute ``print`` then.
+
+``flushdisplay`` draws the program's screen areas (builtins/areas.py) over
+the frame before sending it, laid out on the 640 x 480 display.
 """
 
 from __future__ import annotations
@@ -17,7 +20,10 @@ from __future__ import annotations
 import math
 
 from ..devices import close_display, open_display
+from ..devices.base import DISPLAY_HEIGHT, DISPLAY_WIDTH
 from ..errors import ScriptRuntimeError
+from ..interface.layout import layout
+from ..interface.strokes import layout_segments
 from ..view.pipeline import view_of
 from ..view.wireframe import wireframe_segments
 from .registry import builtin
@@ -65,8 +71,20 @@ def cleardisplay(rt):
 def flushdisplay(rt):
     if _muted(rt):
         return 0.0
-    _device(rt, "flushdisplay").flush()
+    dev = _device(rt, "flushdisplay")
+    _draw_areas(rt, dev)
+    dev.flush()
     return 0.0
+
+
+def _draw_areas(rt, dev):
+    """Draw the program's screen areas (menus, dials, bars, plots, the prompt:
+    builtins/areas.py) over the frame, as the thesis's terminals showed them."""
+    ui = getattr(rt, "ui", None)
+    board = getattr(ui, "board", None)
+    if board:
+        view = ui.board_view()
+        dev.lines(layout_segments(layout(view, DISPLAY_WIDTH, DISPLAY_HEIGHT)))
 
 
 @builtin("closedisplay", "", "Write any frame not yet flushed and close the "

@@ -27,6 +27,7 @@ TITLES = {
     "viewing": "Viewing",
     "display": "Display",
     "ui": "Interface controls",
+    "interface": "Interface areas",
 }
 HEADING = re.compile(r"^### `([^`]+)`\s*$")
 

@@ -31,11 +31,13 @@ import sys
 from dataclasses import dataclass
 
 from ..errors import ScriptRuntimeError
+from ..interface.board import Board, Element
 from ..runtime.printf import format_c
 from .registry import builtin
 
 GROUP = "ui"
-KINDS = ("slider", "button", "menu", "textfield", "locator")
+KINDS = ("slider", "button", "menu", "textfield", "locator", "dial", "selection",
+         "locator2")
 CURSOR = "cursor"          # locator name of the 3D cursor
 
 #: Factory the host installs: ``HOST(rt)`` returns a UI object for ``rt`` or
@@ -148,6 +150,93 @@ def parse_point(name, text) -> tuple:
     return tuple(values + [0.0] * (3 - len(values)))
 
 
+# ------------------------------------------------ the screen areas' helpers
+def board_at(rt):
+    """``(board, cycle)`` for a change now (the host's cycle and token)."""
+    ui = ui_of(rt)
+    cycle, token = ui.board_cycle()
+    ui.board.begin(cycle, token)
+    return ui.board, cycle
+
+
+def show(rt, kind, name, value, lo=0.0, hi=1.0, items=(), inclusive=False):
+    """Put element ``name`` on the board with ``value`` at the current cycle."""
+    if not name:
+        raise ScriptRuntimeError(f"{kind}: an element needs a name")
+    board, cycle = board_at(rt)
+    try:
+        board.declare(Element(kind, name, lo, hi, tuple(items), inclusive))
+    except ValueError as e:
+        raise ScriptRuntimeError(str(e)) from None
+    board.set(name, cycle, value)
+    return board, cycle
+
+
+def inclusive_menu(control) -> bool:
+    """Is the selection menu ``control`` inclusive? (It stores max = 1.)"""
+    return control.max > 0.0
+
+
+def selection_value(control, text) -> float:
+    """``--set`` text of a selection menu -> its value: an item index
+    (exclusive), a bitmask of item indices (inclusive: ``a,b``)."""
+    if not inclusive_menu(control):
+        return float(menu_index(control, text))
+    mask = 0
+    for word in text.replace(",", " ").split():
+        mask |= 1 << menu_index(control, word)
+    return float(mask)
+
+
+def apply_pick(control, old, index) -> float:
+    """A selection after picking item ``index``: an exclusive menu selects
+    it, an inclusive one toggles it."""
+    if inclusive_menu(control):
+        return float(int(old) ^ (1 << int(index)))
+    return float(index)
+
+
+_HINTS = {"pick": None, "press": "press Enter", "value": None, "text": "a line of text",
+          "point": "u,v from 0 to 1"}
+
+
+def ask_terminal(ui, control, how):
+    """The answer of a wait, read from standard input: one line.
+
+    ``pick``: an item or its index; ``press``: any line; ``value``: a number
+    (clamped to the control's range); ``text``: the line; ``point``: ``u,v``."""
+    rt = ui.rt
+    err = getattr(rt, "_err", None) or sys.stderr.write
+    stream = getattr(rt, "_stdin", None) or sys.stdin
+    hint = _HINTS[how] or ("|".join(control.items) if how == "pick"
+                           else f"{control.min:g} to {control.max:g}")
+    err(f"{control.name} ({hint})? ")
+    pending = getattr(rt, "_pending_input", None)
+    if pending:                     # words left over by a read()
+        line = " ".join(pending)
+        pending.clear()
+    else:
+        line = stream.readline() if stream is not None else ""
+        if not line:
+            raise ScriptRuntimeError(f"waiting for {control.kind} '{control.name}': "
+                                     "standard input ended")
+    line = line.rstrip("\r\n")
+    if how == "pick":
+        return float(menu_index(control, line.strip()))
+    if how == "press":
+        return 1.0
+    if how == "value":
+        try:
+            return clamp(float(line), control.min, control.max)
+        except ValueError:
+            raise ScriptRuntimeError(f"{control.kind} '{control.name}' needs a number, "
+                                     f"not {line!r}") from None
+    if how == "point":
+        u, v, _ = parse_point(control.name, line)
+        return (clamp(u, 0.0, 1.0), clamp(v, 0.0, 1.0))
+    return line
+
+
 # --------------------------------------------------------- terminal host
 class TerminalUI:
     """Controls without a screen: defaults or ``--set NAME=VALUE`` values.
@@ -164,17 +253,26 @@ class TerminalUI:
         self.sets = dict((getattr(rt, "options", None) or {}).get("set") or {})
         self.prompt_text = ""
         self._consumed = set()
+        self.waited = {}          # (cycle, name, how) -> answer of a wait
+        self.answers = {}         # name -> value a wait answered (overrides --set)
+        self.board = Board()
 
     def number(self, control: Control) -> float:
         """Current value of a slider (unclamped) or a menu (an index)."""
+        if control.name in self.answers:
+            return float(self.answers[control.name])
         text = self.sets.get(control.name)
         if text is None:
             return float(control.default)
+        if control.kind == "selection":
+            return selection_value(control, text)
         if control.kind == "menu":
             return float(menu_index(control, text))
         return _number(control, text)
 
     def text(self, control: Control) -> str:
+        if control.name in self.answers:
+            return self.answers[control.name]
         text = self.sets.get(control.name)
         return control.default if text is None else text
 
@@ -195,6 +293,28 @@ class TerminalUI:
         text = self.sets.get(name)
         return (0.0, 0.0, 0.0) if text is None else parse_point(name, text)
 
+    # the screen areas (builtins/areas.py) -------------------------------
+    def board_cycle(self):
+        """``(cycle, token)`` of a change to the board: cycles run once here."""
+        return getattr(self.rt, "frames_played", 0), None
+
+    def board_view(self):
+        return self.board.view()
+
+    def point2(self, control: Control) -> tuple:
+        """A 2-D locator: the last pick, ``--set NAME=u,v``, else the centre."""
+        if control.name in self.answers:
+            return self.answers[control.name]
+        text = self.sets.get(control.name)
+        return (0.5, 0.5) if text is None else parse_point(control.name, text)[:2]
+
+    def wait(self, control: Control, how: str):
+        """Read the answer of a wait from standard input (see builtins/areas.py)."""
+        key = (self.board_cycle()[0], control.name, how)
+        if key not in self.waited:
+            self.waited[key] = ask_terminal(self, control, how)
+        return self.waited[key]
+
 
 # -------------------------------------------------------------- built-ins
 @builtin("slider", "s r r r?", "A slider named NAME from MIN to MAX: its current value "
@@ -204,14 +324,18 @@ def slider(rt, name, lo, hi, default=None):
         raise ScriptRuntimeError(f"slider '{name}': minimum {lo:g} is above maximum {hi:g}")
     default = lo if default is None else clamp(default, lo, hi)
     c = declare(rt, Control("slider", name, lo, hi, default))
-    return clamp(float(ui_of(rt).number(c)), lo, hi)
+    value = clamp(float(ui_of(rt).number(c)), lo, hi)
+    show(rt, "slider", name, value, lo, hi)
+    return value
 
 
 @builtin("button", "s", "A push button named NAME: 1 in the activation cycle after a "
          "press, else 0 (--set NAME=1 presses it once in the terminal).", GROUP)
 def button(rt, name):
     c = declare(rt, Control("button", name, 0.0, 1.0, 0.0))
-    return 1.0 if ui_of(rt).pressed(c) else 0.0
+    value = 1.0 if ui_of(rt).pressed(c) else 0.0
+    show(rt, "button", name, value)
+    return value
 
 
 @builtin("menu", "s s", "A menu named NAME with items \"a|b|c\": the 0-based index of "
@@ -234,7 +358,10 @@ def textfield(rt, name, default):
 @builtin("prompt", "s a*", "Show a line in the prompt area (printf format and "
          "arguments, as print); returns 0.", GROUP)
 def prompt(rt, fmt, *args):
-    ui_of(rt).prompt(format_c(fmt, args).rstrip("\n"))
+    text = format_c(fmt, args).rstrip("\n")
+    ui_of(rt).prompt(text)
+    board, cycle = board_at(rt)
+    board.set_prompt(cycle, text)
     return 0.0
 
 

@@ -1,0 +1,182 @@
+"""The screen areas inside Blender: the board follows the timeline, waits hold the
+program and resume on an answer, overlay clicks (through the pure layout), the
+draw handler added once and removed, and the same program in the terminal."""
+
+from __future__ import annotations
+
+import io
+
+import bpy
+import pytest
+
+from script_addon.bridge import overlay
+from script_addon.bridge import session as S
+from script_addon.bridge import ui_state
+from script_addon.interface.layout import layout
+from script_addon.runtime.interp import Runtime
+from test_panel_text import new_text
+
+W, H = 800, 600
+
+PICK = """
+real k;
+selection("objects", "ball|cube|arm");
+push_selection("objects");
+script ui()
+{
+    print("before t=%g\\n", t);
+    if (t == 3) {
+        k = wait_selection("objects");
+        print("picked %g\\n", k);
+    }
+    plot("h", t, t * t);
+    vbar("speed", t, 0, 10);
+    if (t == 6) stop;
+}
+play ui();
+"""
+
+
+def terminal(src, stdin=""):
+    out, err = io.StringIO(), io.StringIO()
+    rt = Runtime(out=out.write, err=err.write, stdin=io.StringIO(stdin))
+    rt.run_source(src, "pick.s")
+    return out.getvalue()
+
+
+def centre_of_item(ui, menu, index):
+    lay = layout(ui.shown_view(), W, H)
+    for h in lay.hits:
+        if h.name == menu and h.kind == "pick" and h.data == (index,):
+            x0, y0, x1, y1 = h.rect
+            return (x0 + x1) / 2, (y0 + y1) / 2
+    raise AssertionError(f"no item {index} of {menu} on the overlay")
+
+
+@pytest.fixture
+def pick(addon):
+    return S.run_text(new_text("pick.s", PICK), bpy.context.scene)
+
+
+def test_a_wait_holds_the_program_until_a_pick_answers_it(pick):
+    scene = bpy.context.scene
+    scene.frame_set(10)                         # would be cycles 0..9
+    assert pick.waiting is not None and pick.waiting.name == "objects"
+    assert pick.waiting.cycle == 3 and pick.done == 3   # held after cycle 2
+    log = list(pick.log)
+    assert log == ["before t=0", "before t=1", "before t=2", "before t=3"]
+    ui = ui_state.ui_of_session(pick)
+    assert ui.shown_view().plots["h"] == [(0, 0), (1, 1), (2, 4)]
+    scene.frame_set(12)                         # still held, nothing printed again
+    assert pick.done == 3 and list(pick.log) == log
+    x, y = centre_of_item(ui, "objects", 2)
+    assert overlay.click(scene, W, H, x, y)
+    assert pick.waiting is None
+    # the cycle ran again with the answer; its output before the wait is not repeated
+    assert list(pick.log)[4:] == ["picked 2", "before t=4", "before t=5", "before t=6"]
+    assert pick.rt.globals["k"] == 2.0
+    assert ui_state.find_item(scene, "pick.s", "objects").value == 2.0
+    assert ui.shown_view().plots["h"][-1] == (6, 36)
+    assert ("objects", 2) in ui.picked_at
+    # the terminal runs the same program the same way with the pick on standard input
+    assert terminal(PICK, "arm\n").splitlines() == list(pick.log)
+
+
+def test_scrubbing_back_and_forth_after_the_answer_replays_it(pick):
+    scene = bpy.context.scene
+    scene.frame_set(6)
+    ui = ui_state.ui_of_session(pick)
+    assert overlay.click(scene, W, H, *centre_of_item(ui, "objects", 1))
+    scene.frame_set(7)
+    n = len(pick.log)
+    scene.frame_set(2)
+    assert pick.rt.globals["k"] == 0.0 and pick.waiting is None
+    assert ui.shown_view().plots["h"] == [(0, 0), (1, 1)]
+    scene.frame_set(7)
+    assert pick.rt.globals["k"] == 1.0 and pick.waiting is None
+    assert len(pick.log) == n                   # replayed cycles print nothing
+    view = ui.shown_view()
+    assert view.values["speed"] == 6.0 and len(view.plots["h"]) == 7
+
+
+def test_a_click_elsewhere_passes_through(pick):
+    scene = bpy.context.scene
+    scene.frame_set(2)
+    assert not overlay.click(scene, W, H, W / 2, H / 2)
+    scene.script_anim.overlay = False
+    assert overlay.ui_for_scene(scene) is None
+    assert not overlay.click(scene, W, H, *centre_of_item(ui_state.ui_of_session(pick),
+                                                          "objects", 0))
+
+
+DIALS = """
+real r, u;
+script ui()
+{
+    r = dial("rot", 0, 360, 90);
+    u = locator2("pad", 0);
+    if (button("go")) print("go t=%g\\n", t);
+    label("angle", "%g", r);
+}
+play ui();
+"""
+
+
+def _hit(ui, kind, name):
+    lay = layout(ui.shown_view(), W, H)
+    return next(h for h in lay.hits if h.kind == kind and h.name == name)
+
+
+def test_dials_buttons_and_the_2d_locator_take_clicks(addon):
+    scene = bpy.context.scene
+    sess = S.run_text(new_text("dials.s", DIALS), scene)
+    scene.frame_set(4)
+    ui = ui_state.ui_of_session(sess)
+    assert sess.rt.globals["r"] == 90.0 and sess.rt.globals["u"] == 0.5
+    cx, cy, lo, hi = _hit(ui, "dial", "rot").data
+    assert overlay.click(scene, W, H, cx, cy + 20)          # straight up: the middle
+    assert ui_state.find_item(scene, "dials.s", "rot").value == pytest.approx(180.0)
+    x0, y0, s = _hit(ui, "point", "pad").data
+    assert overlay.click(scene, W, H, x0 + 0.25 * s, y0 + 0.75 * s)
+    b = _hit(ui, "press", "go").rect
+    assert overlay.click(scene, W, H, (b[0] + b[2]) / 2, (b[1] + b[3]) / 2)
+    scene.frame_set(6)
+    assert sess.rt.globals["r"] == pytest.approx(180.0)
+    assert sess.rt.globals["u"] == pytest.approx(0.25)
+    assert "go t=4" in list(sess.log)
+    scene.frame_set(2)                                     # before the clicks
+    assert sess.rt.globals["r"] == 90.0 and sess.rt.globals["u"] == 0.5
+
+
+def test_the_draw_handler_is_added_once_and_removed_on_unregister(addon):
+    assert len(overlay._HANDLE) == 1
+    overlay.register()                                     # again: still one
+    assert len(overlay._HANDLE) == 1
+    handle = overlay._HANDLE[0]
+    overlay.unregister()
+    assert overlay._HANDLE == []
+    with pytest.raises((ValueError, RuntimeError, TypeError)):
+        bpy.types.SpaceView3D.draw_handler_remove(handle, "WINDOW")  # really gone
+    overlay.register()
+    assert len(overlay._HANDLE) == 1
+
+
+def test_batches_cover_every_primitive(pick):
+    bpy.context.scene.frame_set(3)
+    ui = ui_state.ui_of_session(pick)
+    lay = overlay.region_layout(ui, W, H)
+    tris, lines, texts = overlay.batches(lay)
+    assert sum(len(v) for v in tris.values()) % 3 == 0
+    assert sum(len(v) for v in lines.values()) % 2 == 0
+    assert [t[2] for t in texts] == lay.texts()
+    assert set(tris) | set(lines) | {t[3] for t in texts} <= set(overlay.COLORS)
+    # drawing needs a GPU: in background mode the handler reports it and raises nothing
+    overlay.draw()
+
+
+def test_a_wait_in_the_top_level_is_a_clear_error(addon):
+    sess = S.run_text(new_text("top.s", 'selection("m", "a|b"); wait_selection("m");'),
+                      bpy.context.scene)
+    assert sess.error is not None
+    assert "cannot be in the top level inside Blender" in sess.error.format()
+    assert sess.error.format().startswith("top.s:1:")
