@@ -18,7 +18,7 @@ from script_addon.runtime.interp import Runtime
 
 AREA_BUILTINS = ("selection", "selected", "push_selection", "pop_selection",
                  "wait_selection", "dial", "locator2", "wait_button", "wait_value",
-                 "wait_text", "wait_point", "label", "symbol", "vbar", "hbar", "scale",
+                 "wait_text", "wait_point", "textlabel", "symbol", "vbar", "hbar", "scale",
                  "pie", "plot", "clearplot", "enable_area", "disable_area")
 
 
@@ -110,7 +110,7 @@ def test_output_formats_go_on_the_board_and_check_their_arguments():
     rt, out, _ = run("""
     print("%g %g %g %g %g\\n", vbar("v", 3, 0, 10), hbar("h", 2, 0, 4), scale("s", 7, 0, 10),
           pie("p", 1, -2, 3), plot("xy", 1, 5));
-    plot("xy", 2, 6); label("l", "t=%g", 4); symbol("sym", "arrow");
+    plot("xy", 2, 6); textlabel("l", "t=%g", 4); symbol("sym", "arrow");
     """)
     assert out == "3 2 7 4 5\n"
     view = rt.ui.board.view()

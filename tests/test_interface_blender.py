@@ -116,7 +116,7 @@ script ui()
     r = dial("rot", 0, 360, 90);
     u = locator2("pad", 0);
     if (button("go")) print("go t=%g\\n", t);
-    label("angle", "%g", r);
+    textlabel("angle", "%g", r);
 }
 play ui();
 """

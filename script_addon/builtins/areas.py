@@ -6,7 +6,7 @@ inclusive), ``selected`` asks about one item, ``push_selection`` /
 pick. The parameter-control area: ``dial`` (a valuator), ``locator2`` (a 2-D
 locator), besides ``slider`` and ``button`` of builtins/ui.py. Waits:
 ``wait_button``, ``wait_value``, ``wait_text``, ``wait_point``. The data
-viewing area: ``label``, ``symbol``, ``vbar``, ``hbar``, ``scale``, ``pie``,
+viewing area: ``textlabel``, ``symbol``, ``vbar``, ``hbar``, ``scale``, ``pie``,
 ``plot`` / ``clearplot``. ``enable_area`` / ``disable_area`` switch an area on
 and off.
 
@@ -214,9 +214,9 @@ def wait_point(rt, name):
 
 
 # ---------------------------------------------------------------- output
-@builtin("label", "s s a*", "Show the text label NAME in the data-viewing area (printf "
+@builtin("textlabel", "s s a*", "Show the text label NAME in the data-viewing area (printf "
          "format and arguments, as print); returns 0.", GROUP)
-def label(rt, name, fmt, *args):
+def textlabel(rt, name, fmt, *args):
     show(rt, "label", name, format_c(fmt, args).rstrip("\n"))
     return 0.0
 
