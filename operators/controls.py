@@ -4,6 +4,7 @@
                                 during the next activation cycle
 ``script_anim.controls_reset``  give a program's sliders, menus and text fields
                                 their default values again
+``script_anim.selection_pick``  pick an item of a program's ``selection`` menu
 
 Sliders, menus and text fields need no operator: they are properties of
 ``scene.script_anim.controls`` (see ``script_addon/bridge/ui_state.py``).
@@ -11,7 +12,7 @@ Sliders, menus and text fields need no operator: they are properties of
 
 from __future__ import annotations
 
-from bpy.props import StringProperty
+from bpy.props import IntProperty, StringProperty
 from bpy.types import Operator
 
 from ..script_addon.bridge import session as S
@@ -59,4 +60,26 @@ class SCRIPT_ANIM_OT_controls_reset(Operator):
         return {"FINISHED"}
 
 
-classes = (SCRIPT_ANIM_OT_control_press, SCRIPT_ANIM_OT_controls_reset)
+class SCRIPT_ANIM_OT_selection_pick(Operator):
+    """Pick the item of the program's selection menu (it answers a wait_selection)"""
+
+    bl_idname = "script_anim.selection_pick"
+    bl_label = "Pick Item"
+    bl_options = {"REGISTER", "UNDO", "INTERNAL"}
+
+    program: StringProperty(name="Program", options={"SKIP_SAVE"})
+    control: StringProperty(name="Control", options={"SKIP_SAVE"})
+    index: IntProperty(name="Index", min=0, options={"SKIP_SAVE"})
+
+    def execute(self, context):
+        sess = _session(context, self.program)
+        ui = ui_state.ui_of_session(sess)
+        if ui is None or not ui.pick(self.control, self.index):
+            self.report({"WARNING"}, f"No running program has a menu '{self.control}'")
+            return {"CANCELLED"}
+        ui_state.tag_redraw()
+        return {"FINISHED"}
+
+
+classes = (SCRIPT_ANIM_OT_control_press, SCRIPT_ANIM_OT_controls_reset,
+           SCRIPT_ANIM_OT_selection_pick)

@@ -5,7 +5,9 @@ and in the 3D Viewport sidebar (``VIEW3D_PT_script_controls``, *Script*
 tab). For every program running in the scene it draws the prompt area (the
 last ``prompt()`` line) and each control in the order the program declared
 it: a slider as a number field limited to its range, a button, a menu, a
-text field, and a locator's current position. A change takes effect at the
+text field, a locator's current position, a dial (a number field), a
+selection menu (toggle buttons) and a 2-D locator's point. A program waiting
+for input says so. A change takes effect at the
 next frame (see ``script_addon/bridge/ui_state.py``); values are saved in the
 .blend.
 
@@ -14,6 +16,7 @@ next frame (see ``script_addon/bridge/ui_state.py``); values are saved in the
 
 from __future__ import annotations
 
+from bpy.app.translations import pgettext_iface as _t
 from bpy.types import Panel
 
 from ..script_addon.bridge import session as S
@@ -42,19 +45,41 @@ def control_rows(scene):
             if control.kind == "locator":
                 hist = ui.points.get(control.name) if ui is not None else None
                 extra = ui_state.value_at(hist, ui.cycle) if hist else None
-            elif control.kind != "button":
+            elif control.kind == "locator2":
+                extra = ui.point2(control) if ui is not None else None
+            if control.kind not in ("button", "locator", "locator2"):
                 item = ui_state.find_item(scene, sess.key, control.name)
             rows.append((control, item, extra))
         result.append((sess, ui.current_prompt() if ui is not None else "", rows))
     return result
 
 
+#: What the empty panel lists: every kind of control a program can declare.
+EMPTY_LINES = (
+    "No controls: a running program declares them:",
+    "slider, dial, button, menu, selection,",
+    "textfield, locator, locator2",
+    "(menus, dials, bars and plots are drawn",
+    "in the 3D Viewport: docs/interface.md)",
+)
+
+
+def waiting_line(sess):
+    """The panel's line for a session that waits for input, or ''."""
+    w = getattr(sess, "waiting", None)
+    if w is None:
+        return ""
+    what = {"pick": "a pick in", "press": "a press of", "value": "a new value of",
+            "text": "an edit of", "point": "a point in"}.get(w.how, "input for")
+    return _t("Waiting for %s '%s'") % (what, w.name)
+
+
 def draw_controls(layout, context):
     scene = context.scene
     programs = control_rows(scene)
     if not programs:
-        layout.label(text="No controls: a running program declares them")
-        layout.label(text="with slider, button, menu, textfield")
+        for line in EMPTY_LINES:
+            layout.label(text=_t(line))
         return
     for sess, prompt, rows in programs:
         box = layout.box()
@@ -62,10 +87,11 @@ def draw_controls(layout, context):
         head.label(text=sess.key, icon="TEXT")
         op = head.operator("script_anim.controls_reset", text="", icon="LOOP_BACK")
         op.program = sess.key
-        if prompt:
-            sub = box.row()
-            sub.alert = True
-            sub.label(text=prompt, icon="INFO")
+        if prompt:                       # the prompt area: text, not an error
+            box.row().label(text=prompt, icon="INFO")
+        wait = waiting_line(sess)
+        if wait:
+            box.row().label(text=wait, icon="TIME")
         col = box.column(align=True)
         for control, item, extra in rows:
             if control.kind == "button":
@@ -79,14 +105,33 @@ def draw_controls(layout, context):
                 else:
                     x, y, z = extra
                     col.label(text=f"{where}: {x:.3g}, {y:.3g}, {z:.3g}", icon="EMPTY_AXIS")
+            elif control.kind == "locator2":
+                u, v = extra if extra is not None else (0.5, 0.5)
+                col.label(text=f"{control.name}: {u:.2f}, {v:.2f}", icon="PIVOT_CURSOR")
             elif item is None:
                 col.label(text=f"{control.name}: not read yet")
-            elif control.kind == "slider":
+            elif control.kind == "selection":
+                _draw_selection(col, sess, control, item)
+            elif control.kind in ("slider", "dial"):
                 col.prop(item, "value", text=control.label)
             elif control.kind == "menu":
                 col.prop(item, "choice", text=control.name)
             elif control.kind == "textfield":
                 col.prop(item, "text", text=control.name)
+
+
+def _draw_selection(col, sess, control, item):
+    """A selection menu as a row of toggle buttons (pressed: selected)."""
+    from ..script_addon.builtins.ui import inclusive_menu
+    value = int(item.value)
+    row = col.row(align=True)
+    row.label(text=control.name)
+    for i, word in enumerate(control.items):
+        on = bool(value >> i & 1) if inclusive_menu(control) else value == i
+        op = row.operator("script_anim.selection_pick", text=word, depress=on)
+        op.program = sess.key
+        op.control = control.name
+        op.index = i
 
 
 class TEXT_PT_script_controls(Panel):

@@ -180,3 +180,39 @@ def test_a_wait_in_the_top_level_is_a_clear_error(addon):
     assert sess.error is not None
     assert "cannot be in the top level inside Blender" in sess.error.format()
     assert sess.error.format().startswith("top.s:1:")
+
+
+def test_the_controls_panel_shows_dials_menus_points_and_the_wait(addon, pick):
+    from test_panel_text import Layout
+    scene = bpy.context.scene
+    scene.frame_set(8)
+    assert addon.panels.controls.waiting_line(pick) == "Waiting for a pick in 'objects'"
+    layout = Layout()
+    addon.panels.controls.draw_controls(layout, bpy.context)
+    assert "Waiting for a pick in 'objects'" in layout.texts()
+    picks = [e for e in layout.log if e[0] == "operator" and e[1] == "script_anim.selection_pick"]
+    assert [e[2] for e in picks] == ["ball", "cube", "arm"]
+    assert picks[0][3].values == {"program": "pick.s", "control": "objects", "index": 0}
+    # the panel's button answers the wait as a click in the overlay does
+    assert bpy.ops.script_anim.selection_pick(program="pick.s", control="objects",
+                                              index=1) == {"FINISHED"}
+    assert pick.waiting is None and pick.rt.globals["k"] == 1.0
+    sess = S.run_text(new_text("dials.s", DIALS), scene)
+    scene.frame_set(2)
+    layout = Layout()
+    addon.panels.controls.draw_controls(layout, bpy.context)
+    assert ("prop", "value", "rot (0 to 360)") in layout.log
+    assert "pad: 0.50, 0.50" in layout.texts()
+    assert sess.rt.controls["pad"].kind == "locator2"
+
+
+def test_the_empty_controls_panel_lists_every_kind(addon):
+    from test_panel_text import Layout
+    from script_addon.builtins.ui import KINDS
+    layout = Layout()
+    addon.panels.controls.draw_controls(layout, bpy.context)
+    text = " ".join(layout.texts())
+    assert text.startswith("No controls")
+    for kind in KINDS:
+        assert kind in text, kind
+    assert not any(e[0] == "label" and e[2] for e in layout.log)   # nothing in red

@@ -58,7 +58,7 @@ class Control:
 
     @property
     def label(self) -> str:
-        if self.kind == "slider":
+        if self.kind in ("slider", "dial"):
             return f"{self.name} ({self.min:g} to {self.max:g})"
         return self.name
 
