@@ -244,3 +244,30 @@ def test_the_areas_are_drawn_on_the_regis_and_vs100_devices(tmp_path):
     assert len(xbm) == 3
     bits = xbm[0].read_text()
     assert bits.count("0x00") < bits.count("0x") * 0.995  # something is drawn
+
+
+def test_the_interface_sample_picks_turns_plots_and_shows_speed(monkeypatch):
+    from conftest import ROOT
+    from script_addon import cli
+    monkeypatch.chdir(ROOT)
+    seen = {}
+
+    def probe(rt, root, count):
+        seen[count] = {n: (rt.world.getobj(n, "pz"), rt.world.getobj(n, "rz"))
+                       for n in ("ball", "cylinder", "arm2")}
+
+    out, err = io.StringIO(), io.StringIO()
+    args = cli.build_parser().parse_args(["samples/interface.s", "--set", "scene=objects",
+                                          "--set", "objects=cylinder", "--set", "turn=90"])
+    rt = cli.make_runtime(args, out=out.write, err=err.write, stdin=io.StringIO(""))
+    rt.options["after_cycle"] = probe
+    rt.run_file("samples/interface.s")
+    assert err.getvalue() == ""
+    view = rt.ui.board.view()
+    assert view.stack == ("scene",)                    # objects was pushed, then popped
+    assert view.values["object"] == "cylinder"
+    assert len(view.plots["height"]) == 97 and max(y for _, y in view.plots["height"]) > 2.9
+    assert 0 <= view.values["speed"] <= 0.5
+    assert seen[13]["cylinder"][0] == pytest.approx(3.0)           # it hops
+    assert seen[13]["cylinder"][1] == pytest.approx(math.pi / 2)   # turned by the dial
+    assert seen[13]["ball"][0] == 0.0                               # the others rest

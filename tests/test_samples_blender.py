@@ -52,7 +52,7 @@ from script_addon.bridge import session as S
 
 SAMPLES = ROOT / "samples"
 NAMES = ["ex1_bounce_rotate.s", "ex2_roll.s", "ex3_arm.s", "ex4_cycle.s",
-         "ex5_keyframe.s", "ex6_bounce.s", "ex7_arm.s", "dm.s"]
+         "ex5_keyframe.s", "ex6_bounce.s", "ex7_arm.s", "dm.s", "interface.s"]
 
 #: A bound on the reference play, so that a broken sample fails instead of hanging.
 MAX_FRAMES = 3000
