@@ -31,6 +31,7 @@ class SCRIPT_ANIM_OT_control_press(Operator):
 
     bl_idname = "script_anim.control_press"
     bl_label = "Press Button"
+    bl_options = {"REGISTER", "UNDO"}
 
     program: StringProperty(name="Program", options={"SKIP_SAVE"})
     control: StringProperty(name="Control", options={"SKIP_SAVE"})
@@ -51,6 +52,7 @@ class SCRIPT_ANIM_OT_controls_reset(Operator):
 
     bl_idname = "script_anim.controls_reset"
     bl_label = "Reset Controls"
+    bl_options = {"REGISTER", "UNDO"}
 
     program: StringProperty(name="Program", options={"SKIP_SAVE"})
 

@@ -87,7 +87,7 @@ class SCRIPT_ANIM_OT_export_regis(bpy.types.Operator, _ExportScript):
 
     bl_idname = "script_anim.export_regis"
     bl_label = "Export ReGIS (VT125)"
-    bl_options = {"REGISTER"}
+    bl_options = {"REGISTER", "UNDO"}
 
     kind = "regis"
     filename_ext = ".rgs"
@@ -99,7 +99,7 @@ class SCRIPT_ANIM_OT_export_vs100(bpy.types.Operator, _ExportScript):
 
     bl_idname = "script_anim.export_vs100"
     bl_label = "Export VS100 (XBM)"
-    bl_options = {"REGISTER"}
+    bl_options = {"REGISTER", "UNDO"}
 
     kind = "vs100"
     filename_ext = ".xbm"

@@ -2,10 +2,16 @@
 
 ``script_anim.run_text``  compile the text, run its top level, bind its plays
                           to the timeline (running it again replaces the run)
+``script_anim.run_script_text``  the same, for Alt P and Text > Run as Script
+                          Program: only on a Script text (``.s``), so that
+                          Blender's own Run Script still runs Python texts
 ``script_anim.rewind``    go to the scene's first frame
 ``script_anim.stop``      the Stop button: ``interrupt()`` becomes 1
 ``script_anim.reset``     remove what the program created, unbind it
 ``script_anim.log_to_text``  copy the program's whole output log into a Text
+
+Run, Rewind, Stop and Reset are undo steps (bridge/handlers.py keeps the
+sessions in step with the scene after an undo).
 
 On a Script error the text cursor goes to the error's line and column, the
 message is reported and the panel shows it; nothing is raised into Blender.
@@ -66,8 +72,8 @@ class SCRIPT_ANIM_OT_run_text(Operator):
     """Run the text as a Script program: its top level now, its plays on the timeline"""
 
     bl_idname = "script_anim.run_text"
-    bl_label = "Run Script"
-    bl_options = {"REGISTER"}
+    bl_label = "Run Script Program"
+    bl_options = {"REGISTER", "UNDO"}
 
     text: StringProperty(name="Text", description="Text to run (default: the edited one)",
                          options={"SKIP_SAVE"})
@@ -103,6 +109,7 @@ class SCRIPT_ANIM_OT_rewind(Operator):
 
     bl_idname = "script_anim.rewind"
     bl_label = "Rewind"
+    bl_options = {"REGISTER", "UNDO"}
 
     @classmethod
     def poll(cls, context):
@@ -119,6 +126,7 @@ class SCRIPT_ANIM_OT_stop(Operator):
 
     bl_idname = "script_anim.stop"
     bl_label = "Stop"
+    bl_options = {"REGISTER", "UNDO"}
 
     text: StringProperty(name="Text", options={"SKIP_SAVE"})
 
@@ -140,6 +148,7 @@ class SCRIPT_ANIM_OT_reset(Operator):
 
     bl_idname = "script_anim.reset"
     bl_label = "Reset"
+    bl_options = {"REGISTER", "UNDO"}
 
     text: StringProperty(name="Text", options={"SKIP_SAVE"})
 
@@ -177,5 +186,61 @@ class SCRIPT_ANIM_OT_log_to_text(Operator):
         return {"FINISHED"}
 
 
+def is_script_text(text):
+    """Is ``text`` a Script program (not Python)? Its name or file ends in
+    ``.s``, or it has been run as one."""
+    if text is None:
+        return False
+    names = (text.name, text.filepath or "")
+    return any(n.lower().endswith(".s") for n in names) or text.name in S.SESSIONS
+
+
+class SCRIPT_ANIM_OT_run_script_text(Operator):
+    """Run the Script text as a Script program (Alt P on a .s text; a Python text runs as Python)"""
+
+    bl_idname = "script_anim.run_script_text"
+    bl_label = "Run Script Program"
+    bl_options = {"REGISTER", "UNDO"}
+
+    text: StringProperty(name="Text", description="Text to run (default: the edited one)",
+                         options={"SKIP_SAVE"})
+
+    @classmethod
+    def poll(cls, context):
+        return context.scene is not None and is_script_text(text_of(context, ""))
+
+    execute = SCRIPT_ANIM_OT_run_text.execute
+
+
+def _text_menu(self, context):
+    self.layout.separator()
+    self.layout.operator(SCRIPT_ANIM_OT_run_script_text.bl_idname,
+                         text="Run as Script Program", icon="TIME")
+
+
 classes = (SCRIPT_ANIM_OT_run_text, SCRIPT_ANIM_OT_rewind, SCRIPT_ANIM_OT_stop,
-           SCRIPT_ANIM_OT_reset, SCRIPT_ANIM_OT_log_to_text)
+           SCRIPT_ANIM_OT_reset, SCRIPT_ANIM_OT_log_to_text, SCRIPT_ANIM_OT_run_script_text)
+_KEYMAPS = []
+
+
+def register():
+    bpy.types.TEXT_MT_text.append(_text_menu)
+    kc = bpy.context.window_manager.keyconfigs.addon
+    if kc is None:            # background mode: no key configurations
+        return
+    # Alt P, Blender's Run Script key: on a Script text this operator runs it as
+    # Script; on any other text its poll fails and Blender's own runs the Python
+    km = kc.keymaps.new(name="Text", space_type="TEXT_EDITOR")
+    kmi = km.keymap_items.new(SCRIPT_ANIM_OT_run_script_text.bl_idname, "P", "PRESS",
+                              alt=True)
+    _KEYMAPS.append((km, kmi))
+
+
+def unregister():
+    for km, kmi in _KEYMAPS:
+        try:
+            km.keymap_items.remove(kmi)
+        except (ReferenceError, RuntimeError):
+            pass
+    _KEYMAPS.clear()
+    bpy.types.TEXT_MT_text.remove(_text_menu)

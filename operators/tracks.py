@@ -62,8 +62,7 @@ class _TrackOperator:
 
 
 class SCRIPT_ANIM_OT_track_insert(_TrackOperator, bpy.types.Operator):
-    """Insert a mark at the current frame into the active track (its values
-    keep the curve where it is)"""
+    """Insert a mark at the current frame into the active track; the curve stays where it is"""
 
     bl_idname = "script_anim.track_insert"
     bl_label = "Insert Mark"
@@ -85,8 +84,7 @@ class SCRIPT_ANIM_OT_track_delete(_TrackOperator, bpy.types.Operator):
 
 
 class SCRIPT_ANIM_OT_track_merge(_TrackOperator, bpy.types.Operator):
-    """Merge the marks of another track into the active track (the other
-    track's mark wins where both have one)"""
+    """Merge another track's marks into the active track (the other's mark wins where both have one)"""
 
     bl_idname = "script_anim.track_merge"
     bl_label = "Merge Tracks"
@@ -104,8 +102,7 @@ class SCRIPT_ANIM_OT_track_merge(_TrackOperator, bpy.types.Operator):
 
 
 class SCRIPT_ANIM_OT_track_scale_interval(_TrackOperator, bpy.types.Operator):
-    """Contract or expand the interval between the first and the last selected
-    marks; the marks after it shift"""
+    """Contract or expand the interval between the first and last selected marks; later marks shift"""
 
     bl_idname = "script_anim.track_scale_interval"
     bl_label = "Scale Interval"
@@ -151,8 +148,7 @@ class SCRIPT_ANIM_OT_track_use_tcb(_TrackOperator, bpy.types.Operator):
 
 
 class SCRIPT_ANIM_OT_track_revert(_TrackOperator, bpy.types.Operator):
-    """Drop the Graph Editor edits of the active track: its program's marks
-    apply again (the program runs again)"""
+    """Drop the Graph Editor edits of the active track: its program's marks apply again"""
 
     bl_idname = "script_anim.track_revert"
     bl_label = "Revert to Program"
@@ -163,8 +159,7 @@ class SCRIPT_ANIM_OT_track_revert(_TrackOperator, bpy.types.Operator):
 
 
 class SCRIPT_ANIM_OT_track_derivatives(_TrackOperator, bpy.types.Operator):
-    """Show (or hide) the velocity and acceleration of the active track as
-    read-only curves in its group"""
+    """Show or hide the active track's velocity and acceleration as read-only curves"""
 
     bl_idname = "script_anim.track_derivatives"
     bl_label = "Show Velocity and Acceleration"

@@ -41,7 +41,7 @@ def session_of_text(text):
 def status_lines(sess, scene):
     """One or two lines on the state of the program of the panel's text."""
     if sess is None or sess.rt is None:
-        return ["Not running: press Run Script"]
+        return ["Not running: press Run Program"]
     frame = scene.frame_current
     live = sum(1 for r in sess.roots if not r.dead)
     lines = []
@@ -57,11 +57,20 @@ def status_lines(sess, scene):
     return lines
 
 
-def log_tail(sess, n=LOG_LINES):
-    """The last ``n`` lines of the program's output log (prints and errors)."""
+def log_tail(sess, n=LOG_LINES, without_error=False):
+    """The last ``n`` lines of the program's output log (prints and errors);
+    ``without_error``: leave out the lines of the error the panel shows in its
+    own box (an error appears once)."""
     if sess is None:
         return []
     log = list(sess.log)
+    if without_error and sess.error is not None:
+        err = sess.error.format().split("\n")
+        k = len(err)
+        for i in range(len(log) - k, -1, -1):
+            if log[i:i + k] == err:
+                del log[i:i + k]
+                break
     partial = getattr(sess, "_partial", "")
     if partial:
         log.append(partial)
@@ -133,7 +142,8 @@ class TEXT_PT_script_run(_ScriptTab, Panel):
         row = col.row(align=True)
         row.enabled = text is not None
         row.scale_y = 1.3
-        row.operator("script_anim.run_text", text="Run Script", icon="PLAY")
+        # not "Run Script": that is Blender's Text > Run Script, which runs Python
+        row.operator("script_anim.run_text", text="Run Program", icon="TIME")
 
         row = col.row(align=True)
         playing = bool(context.screen and context.screen.is_animation_playing)
@@ -164,7 +174,7 @@ class TEXT_PT_script_run(_ScriptTab, Panel):
             layout.label(text=line)
         if sess is not None and sess.error is not None:
             _lines_box(layout, sess.error.format().split("\n"), alert=True)
-        tail = log_tail(sess)
+        tail = log_tail(sess, without_error=True)
         if tail:
             row = layout.row()
             row.label(text="Output")

@@ -65,9 +65,14 @@ def test_open_device_kinds(tmp_path):
     assert out and out[0].startswith("\x1bP0p")
 
 
-def test_open_regis_into_missing_folder_is_a_script_error(tmp_path):
-    with pytest.raises(ScriptRuntimeError, match="cannot open"):
-        open_device("regis", str(tmp_path / "no" / "such" / "f.rgs"))
+def test_open_regis_makes_missing_folders_as_vs100_does(tmp_path):
+    dev = open_device("regis", str(tmp_path / "no" / "such" / "f.rgs"))
+    dev.line(0, 0, 1, 1)
+    dev.close()
+    assert (tmp_path / "no" / "such" / "f.rgs").read_text().startswith("\x1bP0p")
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(ScriptRuntimeError, match="cannot open"):   # a file in the way
+        open_device("regis", str(tmp_path / "file" / "f.rgs"))
 
 
 # ------------------------------------------------------------- built-ins

@@ -164,13 +164,21 @@ def test_errors_are_reports_not_tracebacks(scene, tmp_path):
     with pytest.raises(RuntimeError, match="ends .* before it starts"):
         bpy.ops.script_anim.export_regis(filepath=str(out), frame_start=5,
                                          frame_end=2)
+    (tmp_path / "file").write_text("x")
     with pytest.raises(RuntimeError, match="cannot open"):
-        bpy.ops.script_anim.export_regis(filepath=str(tmp_path / "no" / "x.rgs"))
+        bpy.ops.script_anim.export_regis(filepath=str(tmp_path / "file" / "x.rgs"))
     scene.camera = None
     with pytest.raises(RuntimeError, match="no camera"):
         bpy.ops.script_anim.export_regis(filepath=str(out))
     assert not out.exists()
     assert scene.frame_current == 1
+
+
+def test_the_regis_export_makes_missing_folders_as_the_vs100_export_does(scene, tmp_path):
+    out = tmp_path / "new" / "folder" / "x.rgs"
+    assert bpy.ops.script_anim.export_regis(filepath=str(out), frame_start=1,
+                                            frame_end=2) == {"FINISHED"}
+    assert len(out.read_text().splitlines()) == 2
 
 
 def test_script_program_exports_from_the_script_camera(addon, tmp_path):

@@ -6,8 +6,10 @@ before Blender evaluates it (so renders see the scripts' state).
 bindings saved in the new one, under the trust rules of SPEC §11: a program
 that runs because a file was opened is trusted only if Blender's Auto Run
 Python Scripts allows that file; a resumed binding keeps its ``frame0``.
-``undo_post`` / ``redo_post`` make every session find its objects again
-(undo replaces Blender's data, so cached references must not be used).
+``undo_post`` / ``redo_post`` make the sessions those the scenes' bindings
+name (an undone Run is forgotten, an undone Reset runs again), and make every
+session find its objects again at the scene's frame (undo replaces Blender's
+data, so cached references must not be used).
 All are ``@persistent`` and are added once; none raises into Blender.
 """
 
@@ -67,8 +69,9 @@ def _run_settings(scene, info):
     return kw
 
 
-def resume_bindings(trusted=None):
-    """Re-run the programs saved in the open file's scenes."""
+def resume_bindings(trusted=None, missing_only=False):
+    """Re-run the programs saved in the open file's scenes (``missing_only``:
+    only those no session runs, after an undo)."""
     if trusted is None:
         trusted = autoexec_allowed(bpy.data.filepath)
     resumed = []
@@ -77,6 +80,8 @@ def resume_bindings(trusted=None):
         if not data:
             continue
         for key, info in dict(data).items():
+            if missing_only and key in S.SESSIONS:
+                continue
             info = dict(info)
             text = bpy.data.texts.get(info.get("text", "")) if info.get("text") else None
             frame0 = info.get("frame0")
@@ -107,12 +112,34 @@ def on_load_post(*_args):
         print(f"Script: cannot resume the programs of this file: {type(e).__name__}: {e}")
 
 
+def reconcile_bindings():
+    """After an undo or redo, make the sessions those the scenes' bindings say:
+    a session whose binding the undo took away (the undo of its Run) is
+    forgotten, its objects are Blender's undo's business; a binding with no
+    session (the undo of a Reset) runs again."""
+    for key, sess in list(S.SESSIONS.items()):
+        scene = sess.scene
+        data = scene.get(S.PROP_SESSIONS) if scene is not None else None
+        if sess.checkpoints and (not data or key not in data):
+            if sess.rt is not None:
+                sess.rt.roots.clear()
+            S.SESSIONS.pop(key, None)
+    resume_bindings(trusted=True, missing_only=True)
+
+
 @persistent
 def on_undo(*_args):
+    try:
+        reconcile_bindings()
+    except Exception as e:  # noqa: BLE001 - never raise into Blender
+        print(f"Script: cannot restore the programs after undo: {type(e).__name__}: {e}")
     for sess in list(S.SESSIONS.values()):
         try:
             if sess.mirror is not None and sess.world is not None:
                 sess.mirror.refresh()
+                scene = sess.scene
+                if scene is not None:         # the frame the undo gave back
+                    sess.seek(scene.frame_current, sync=False)
                 sess.mirror.sync(sess.world, full=True)
                 sess.mirror.prune()
         except Exception as e:  # noqa: BLE001 - never raise into Blender

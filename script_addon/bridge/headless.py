@@ -197,7 +197,9 @@ def render_main(args, stdout, stderr):
     out_dir = os.path.abspath(args.render)
     engine = args.engine or DEFAULT_ENGINE
 
-    bpy.ops.wm.read_factory_settings(use_empty=True)
+    # the factory startup file, not factory settings: those would reset the
+    # preferences, whose extension repositories hold this add-on
+    bpy.ops.wm.read_homefile(use_empty=True, use_factory_startup=True)
     scene = bpy.context.scene
     setup_scene(scene, engine)
     a, b = frame_range(args, scene)
@@ -208,6 +210,7 @@ def render_main(args, stdout, stderr):
         "set": parse_sets(args.set),
         "path": list(args.path),
         "builtins": list(args.builtins),
+        "budget_hint": "raise it with --budget",   # a command line, not the panel
     }
     bridge.register()
     try:

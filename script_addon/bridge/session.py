@@ -42,6 +42,7 @@ from .mirror import BlenderWorld, Mirror
 CHECKPOINT_EVERY = 20          # cycles between checkpoints
 LOG_LINES = 2000
 PROP_SESSIONS = "script_sessions"
+BUDGET_HINT = "raise it in Edit > Preferences > Add-ons > Script > Time Budget"
 
 SESSIONS: dict = {}            # program key -> Session
 _WATCHDOG = []
@@ -71,6 +72,8 @@ class Session:
         self.options = dict(options or {})
         self.options.setdefault("display", "none")
         self.options["no_signals"] = True
+        # inside Blender the budget is a preference, not --budget
+        self.options.setdefault("budget_hint", BUDGET_HINT)
         self.budget = budget
         self.log = collections.deque(maxlen=LOG_LINES)
         self._partial = ""

@@ -65,6 +65,9 @@ def open_device(kind, output=None, write=None) -> Device:
                     sys.stdout.flush()
             return RegisDevice(write)
         try:
+            folder = os.path.dirname(str(output))
+            if folder:                       # missing folders are made, as for VS100
+                os.makedirs(folder, exist_ok=True)
             fh = open(output, "w", encoding="ascii", newline="\n")
         except OSError as exc:
             raise ScriptRuntimeError(

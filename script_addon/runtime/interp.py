@@ -451,8 +451,8 @@ class Runtime:
         where = f" in {desc}" if desc else ""
         if isinstance(e, ScriptTimeout):
             self.watchdog.consume()
-            msg = (f"time budget of {self.budget:g} s exceeded: endless loop? "
-                   "(raise it with --budget)")
+            hint = self.options.get("budget_hint") or "raise it with --budget"
+            msg = f"time budget of {self.budget:g} s exceeded: endless loop? ({hint})"
         elif isinstance(e, ZeroDivisionError):
             msg = "division by zero"
         elif isinstance(e, ValueError):

@@ -1,0 +1,178 @@
+"""Blender polish (issue 18, point 4): undo steps that keep the sessions in step
+with the scene, the run button and Alt P that cannot be confused with Blender's
+Run Script, a render that keeps the extension repositories, errors shown once,
+budget messages naming the preference, tooltips without docstring indentation."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import bpy
+import pytest
+
+from conftest import ROOT
+from script_addon.bridge import session as S
+from test_panel_text import Layout, new_text, text_editor
+
+PROGRAM = """
+ldobj("data/ball");
+script up() { setobj("ball", "pz", t); }
+play up();
+"""
+
+
+def run_op(name):
+    with bpy.context.temp_override(**text_editor(bpy.data.texts[name])):
+        return bpy.ops.script_anim.run_text("EXEC_DEFAULT", True)   # True: an undo step
+
+
+def ball():
+    return [o for o in bpy.data.objects if o.get("script_name") == "ball"]
+
+
+@pytest.fixture
+def program(addon, tmp_path):
+    (tmp_path / "data").mkdir()
+    for f in ("ball.obj", "ball.prm", "sphere.shp"):
+        (tmp_path / "data" / f).write_text((ROOT / "samples" / "data" / f).read_text())
+    path = tmp_path / "up.s"
+    path.write_text(PROGRAM)
+    text = bpy.data.texts.load(str(path))
+    bpy.ops.ed.undo_push(message="loaded")
+    return text.name        # undo replaces the data-blocks: keep names, not references
+
+
+@pytest.mark.parametrize("op", ["run_text", "run_script_text", "rewind", "stop", "reset",
+                                "control_press", "controls_reset", "selection_pick",
+                                "overlay_click", "export_regis", "export_vs100", "bake"])
+def test_the_commands_are_undo_steps(addon, op):
+    cls = getattr(bpy.types, f"SCRIPT_ANIM_OT_{op}")
+    assert "UNDO" in cls.bl_options
+
+
+def test_undo_of_run_forgets_the_session_and_redo_runs_it_again(program):
+    assert run_op(program) == {"FINISHED"}
+    bpy.context.scene.frame_set(5)
+    assert len(ball()) == 1 and ball()[0].location.z == pytest.approx(4.0)
+    bpy.ops.ed.undo_push(message="frame 5")
+    bpy.ops.ed.undo()                       # back to frame 1, still run
+    assert program in S.SESSIONS
+    sess = S.SESSIONS[program]
+    assert sess.done == sess.cycles_for(bpy.context.scene.frame_current)
+    bpy.ops.ed.undo()                       # before the run: no objects, no session
+    assert ball() == [] and program not in S.SESSIONS
+    bpy.ops.ed.redo()                       # the run again: its binding is resumed
+    assert program in S.SESSIONS
+    sess = S.SESSIONS[program]
+    assert sess.error is None and len(ball()) == 1
+    assert ball()[0].location.z == pytest.approx(sess.cycles_for(bpy.context.scene.frame_current) - 1)
+
+
+def test_undo_of_reset_brings_the_program_back(program):
+    run_op(program)
+    bpy.context.scene.frame_set(3)
+    bpy.ops.ed.undo_push(message="frame 3")
+    with bpy.context.temp_override(**text_editor(bpy.data.texts[program])):
+        assert bpy.ops.script_anim.reset("EXEC_DEFAULT", True) == {"FINISHED"}
+    assert program not in S.SESSIONS and ball() == []
+    bpy.ops.ed.undo()
+    assert program in S.SESSIONS and len(ball()) == 1
+    sess = S.SESSIONS[program]
+    assert sess.done == sess.cycles_for(bpy.context.scene.frame_current)
+    assert ball()[0].location.z == pytest.approx(bpy.context.scene.frame_current - 1)
+
+
+def test_undo_of_rewind_puts_the_program_back_on_the_frame(program):
+    run_op(program)
+    bpy.context.scene.frame_set(9)
+    bpy.ops.ed.undo_push(message="frame 9")
+    assert bpy.ops.script_anim.rewind("EXEC_DEFAULT", True) == {"FINISHED"}
+    assert bpy.context.scene.frame_current == 1 and ball()[0].location.z == 0.0
+    bpy.ops.ed.undo()
+    sess = S.SESSIONS[program]
+    frame = bpy.context.scene.frame_current
+    assert sess.done == sess.cycles_for(frame)
+    assert ball()[0].location.z == pytest.approx(frame - 1)
+
+
+def test_alt_p_runs_a_script_text_and_leaves_python_texts_to_blender(addon):
+    script = new_text("spin.s", 'print("hi\\n");')
+    python = new_text("tool.py", 'print("hi")')
+    for text, ok in ((script, True), (python, False)):
+        with bpy.context.temp_override(**text_editor(text)):
+            assert bpy.ops.script_anim.run_script_text.poll() is ok
+    with bpy.context.temp_override(**text_editor(script)):
+        assert bpy.ops.script_anim.run_script_text() == {"FINISHED"}
+    assert list(S.SESSIONS["spin.s"].log) == ["hi"]
+    km = bpy.context.window_manager.keyconfigs.addon.keymaps["Text"]
+    keys = [(k.idname, k.type, k.alt) for k in km.keymap_items]
+    assert ("script_anim.run_script_text", "P", True) in keys
+    # Blender's own Run Script keeps its name; ours is called otherwise
+    assert bpy.types.SCRIPT_ANIM_OT_run_text.bl_label != bpy.ops.text.run_script.get_rna_type().name
+    layout = Layout()
+    addon.panels.text.TEXT_PT_script_run.draw(
+        type("P", (), {"layout": layout})(), type("C", (), {
+            "scene": bpy.context.scene, "space_data": type("S", (), {"text": script})(),
+            "screen": None})())
+    runs = [e for e in layout.log if e[0] == "operator" and e[1] == "script_anim.run_text"]
+    assert runs and runs[0][2] == "Run Program"
+
+
+def test_an_error_appears_once_in_the_panel(addon):
+    text = new_text("bad.s", "real x;\nscript s() { print(\"x\\n\"); x = 1 / 0; }\nplay s();\n")
+    sess = S.run_text(text, bpy.context.scene)
+    bpy.context.scene.frame_set(3)
+    assert sess.error is not None
+    err = sess.error.format().split("\n")
+    tail = addon.panels.text.log_tail(sess, without_error=True)
+    assert tail == ["x"]
+    assert addon.panels.text.log_tail(sess)[-len(err):] == err
+
+
+def test_budget_errors_inside_blender_name_the_preference(addon):
+    text = new_text("loop.s", "real i;\nfor (i = 0; i < 1; i = i) { }\n")
+    sess = S.run_text(text, bpy.context.scene, budget=0.2)
+    msg = sess.error.format()
+    assert "Edit > Preferences > Add-ons > Script > Time Budget" in msg
+    assert "--budget" not in msg
+
+
+def test_tooltips_have_no_docstring_indentation(addon):
+    found = 0
+    for package in (addon.operators, addon.panels):
+        for module in package._modules:
+            for cls in getattr(module, "classes", ()):
+                desc = cls.bl_rna.description
+                found += 1
+                assert "\n" not in desc and "  " not in desc, (cls.__name__, desc)
+    assert found > 20
+
+
+RENDER_IN_CUSTOM_REPO = r"""
+import sys, io, bpy
+repos = bpy.context.preferences.extensions.repos
+repos.new(name="custom", module="custom18", custom_directory=sys.argv[1], source="USER")
+from script_addon import cli
+code = cli.main([sys.argv[2], "--render", sys.argv[3], "--frames", "1:1"])
+print("REPOS", sorted(r.module for r in bpy.context.preferences.extensions.repos), code)
+"""
+
+
+def test_render_keeps_the_preferences_and_their_extension_repositories(tmp_path):
+    prog = tmp_path / "p.s"
+    prog.write_text('ldobj("data/ball");\nscript s() { setobj("ball", "pz", t); }\nplay s();\n')
+    (tmp_path / "data").mkdir()
+    for f in ("ball.obj", "ball.prm", "sphere.shp"):
+        (tmp_path / "data" / f).write_text((ROOT / "samples" / "data" / f).read_text())
+    repo = tmp_path / "repo"
+    repo.mkdir()
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    res = subprocess.run([sys.executable, "-c", RENDER_IN_CUSTOM_REPO, str(repo), str(prog),
+                          str(tmp_path / "out")], capture_output=True, text=True,
+                         timeout=300, cwd=str(ROOT), env=env)
+    line = [ln for ln in res.stdout.splitlines() if ln.startswith("REPOS")]
+    assert line, res.stderr[-2000:]
+    assert "custom18" in line[0] and line[0].endswith(" 0"), line[0]
+    assert (tmp_path / "out" / "frame_0001.png").exists()
