@@ -4,7 +4,8 @@ Evaluates every program bound to the scene over a frame range (the scene's
 by default), then writes what the scripts set as ordinary keyframes and
 detaches the programs from the timeline, so the .blend renders the same
 without the add-on. A Script error during the evaluation is reported and
-leaves the scene exactly as it was.
+leaves the scene exactly as it was. The evaluation reports its progress
+(the window's progress cursor; a bar on a terminal in background mode).
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ import bpy
 from bpy.props import BoolProperty, IntProperty
 
 from ..script_addon.bridge import bake as _bake
+from ..script_addon.bridge import progress as _progress
 from ..script_addon.bridge import session as _session
 
 
@@ -44,14 +46,18 @@ class SCRIPT_ANIM_OT_bake(bpy.types.Operator):
             a, b = scene.frame_start, scene.frame_end
         else:
             a, b = self.frame_start, self.frame_end
+        n = len([s for s in _session.sessions_of(scene) if s.bound])
+        prog = _progress.progress("baking", max(n, 1) * max(b - a + 1, 1))
         try:
-            results = _bake.bake_scene(scene, a, b)
+            results = _bake.bake_scene(scene, a, b, progress=prog)
         except _bake.BakeError as e:
             self.report({"ERROR"}, str(e))
             return {"CANCELLED"}
         except Exception as e:  # noqa: BLE001 - never raise into Blender
             self.report({"ERROR"}, f"bake failed: {type(e).__name__}: {e}")
             return {"CANCELLED"}
+        finally:
+            prog.end()
         count = sum(len(r.objects) for r in results)
         self.report({"INFO"}, f"Baked {count} objects over frames {a}-{b}")
         return {"FINISHED"}

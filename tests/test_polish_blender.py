@@ -14,6 +14,8 @@ import pytest
 
 from conftest import ROOT
 from script_addon.bridge import session as S
+from script_addon.bridge.progress import WindowProgress, progress
+from script_addon.runtime.progress import TerminalBar, bar_text
 from test_panel_text import Layout, new_text, text_editor
 
 PROGRAM = """
@@ -155,7 +157,12 @@ import sys, io, bpy
 repos = bpy.context.preferences.extensions.repos
 repos.new(name="custom", module="custom18", custom_directory=sys.argv[1], source="USER")
 from script_addon import cli
-code = cli.main([sys.argv[2], "--render", sys.argv[3], "--frames", "1:1"])
+class TTY(io.StringIO):
+    def isatty(self):
+        return True
+err = TTY()
+code = cli.main([sys.argv[2], "--render", sys.argv[3], "--frames", "1:2"], stderr=err)
+print("BAR", repr(err.getvalue()))
 print("REPOS", sorted(r.module for r in bpy.context.preferences.extensions.repos), code)
 """
 
@@ -175,4 +182,61 @@ def test_render_keeps_the_preferences_and_their_extension_repositories(tmp_path)
     line = [ln for ln in res.stdout.splitlines() if ln.startswith("REPOS")]
     assert line, res.stderr[-2000:]
     assert "custom18" in line[0] and line[0].endswith(" 0"), line[0]
-    assert (tmp_path / "out" / "frame_0001.png").exists()
+    assert (tmp_path / "out" / "frame_0002.png").exists()
+    bar = [ln for ln in res.stdout.splitlines() if ln.startswith("BAR")][0]
+    assert "script: rendering [" in bar and "] 1/2" in bar and "] 2/2\\n" in bar
+
+
+class Steps:
+    """Records the progress steps a long job reports."""
+
+    def __init__(self):
+        self.steps, self.ended = [], False
+
+    def step(self, done):
+        self.steps.append(done)
+
+    def end(self):
+        self.ended = True
+
+
+def test_progress_bar_text_and_terminal_bar():
+    import io
+
+    class TTY(io.StringIO):
+        def isatty(self):
+            return True
+
+    assert bar_text("x", 3, 12, width=4) == "x [#...] 3/12"
+    assert bar_text("x", 99, 2, width=2) == "x [##] 2/2"
+    out = TTY()
+    bar = TerminalBar("job", 2, out)
+    bar.step(1)
+    bar.step(2)
+    bar.end()
+    assert out.getvalue().endswith("\rjob [" + "#" * 24 + "] 2/2\n")
+    pipe = io.StringIO()                  # not a terminal: nothing
+    bar = TerminalBar("job", 2, pipe)
+    bar.step(1)
+    bar.end()
+    assert pipe.getvalue() == ""
+
+
+def test_bake_and_exports_report_progress(addon, tmp_path):
+    from script_addon.bridge import bake, export
+    scene = bpy.context.scene
+    bpy.ops.object.camera_add(location=(0, -10, 2))
+    scene.camera = bpy.context.object
+    sess = S.run_text(new_text("up.s", "real h;\nscript s() { h = t; }\nplay s();"), scene)
+    assert sess.error is None and sess.bound
+    steps = Steps()
+    export.export_scene(scene, "regis", str(tmp_path / "a.rgs"), 1, 5, progress=steps)
+    assert steps.steps == [1, 2, 3, 4, 5] and steps.ended
+    steps = Steps()
+    bake.bake_scene(scene, 1, 4, progress=steps)
+    assert steps.steps == [1, 2, 3, 4]
+    assert isinstance(progress("x", 3), TerminalBar)     # background mode: a terminal bar
+    wp = WindowProgress(bpy.context.window_manager, 3)   # the UI's: wm.progress_*
+    wp.step(2)
+    wp.end()
+    assert wp.done == 2

@@ -156,10 +156,11 @@ def _record(world, samples, i):
             push((c, vis) for c in reversed(node.children))
 
 
-def evaluate(session, frame_start, frame_end):
+def evaluate(session, frame_start, frame_end, step=None):
     """An :class:`Evaluation` of ``session`` over the range. Writes nothing
     to Blender. Raises :class:`BakeError` on a Script error, after putting
-    the session back at the scene's current frame."""
+    the session back at the scene's current frame. ``step(i)``, if given, is
+    called with the number of frames evaluated so far (progress)."""
     if session.rt is None:
         raise BakeError(f"'{session.key}' is not running")
     if session.paused:
@@ -185,6 +186,8 @@ def evaluate(session, frame_start, frame_end):
                 failed = session.error
                 break
             _record(world, samples, i)
+            if step is not None:
+                step(i + 1)
             view = session.rt.view
             if view is not None:
                 sig = _camera.signature(view)
@@ -465,9 +468,10 @@ def bake_session(session, frame_start=None, frame_end=None):
     return BakeResult(a, b, objects, keyed, ev.cycles)
 
 
-def bake_scene(scene, frame_start=None, frame_end=None):
+def bake_scene(scene, frame_start=None, frame_end=None, progress=None):
     """Bake every session bound to ``scene``. All are evaluated first, so a
-    Script error in any of them leaves the scene as it was."""
+    Script error in any of them leaves the scene as it was. ``progress``
+    (``step(done)``) counts the frames evaluated over all the sessions."""
     from . import session as S
     sessions = [s for s in S.sessions_of(scene) if s.bound]
     if not sessions:
@@ -475,8 +479,10 @@ def bake_scene(scene, frame_start=None, frame_end=None):
     a, b = _range(scene, frame_start, frame_end)
     evaluated = []
     try:
-        for s in sessions:
-            evaluated.append((s, evaluate(s, a, b)))
+        n = b - a + 1
+        for k, s in enumerate(sessions):
+            step = None if progress is None else (lambda i, k=k: progress.step(k * n + i))
+            evaluated.append((s, evaluate(s, a, b, step)))
     except BakeError:
         for s, _ in evaluated:       # put the ones already evaluated back too
             s.seek(scene.frame_current, sync=False)

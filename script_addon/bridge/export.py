@@ -149,11 +149,13 @@ def frame_range(scene, frame_start=None, frame_end=None):
 
 
 def export_scene(scene, kind, output, frame_start=None, frame_end=None,
-                 backface=False):
+                 backface=False, progress=None):
     """Draw frames ``frame_start..frame_end`` (default: the scene's range) of
     ``scene`` from its camera into a ``kind`` device ("regis" or "vs100")
     writing to ``output``; the scene is put back on its frame afterwards.
-    Returns the closed device (``frames``, and ``paths`` for vs100)."""
+    Returns the closed device (``frames``, and ``paths`` for vs100).
+    ``progress`` (``step(done)``/``end()``, bridge/progress.py) counts the
+    frames written; by default one is made for the range."""
     frames = frame_range(scene, frame_start, frame_end)
     camera_params(scene)                      # no camera: fail before any file
     current, subframe = scene.frame_current, scene.frame_subframe
@@ -164,7 +166,11 @@ def export_scene(scene, kind, output, frame_start=None, frame_end=None,
             dg = _depsgraph(scene)
             yield camera_view(scene, None, dg, backface), scene_geometry(scene, dg)
 
+    if progress is None:
+        from .progress import progress as make
+        progress = make(f"exporting {kind}", len(frames))
     try:
-        return export_frames(kind, output, gather())
+        return export_frames(kind, output, gather(), progress.step)
     finally:
+        progress.end()
         scene.frame_set(current, subframe=subframe)

@@ -51,6 +51,7 @@ import bpy
 from mathutils import Vector
 
 from ..errors import ScriptError, UsageError
+from ..runtime.progress import TerminalBar
 from . import session as S
 from .mirror import PROP_NAME
 
@@ -238,12 +239,24 @@ def render_main(args, stdout, stderr):
         saved_range = scene.frame_start, scene.frame_end
         scene.render.filepath = os.path.join(out_dir, "frame_####")
         scene.frame_start, scene.frame_end = a, b
+        bar = TerminalBar("script: rendering", b - a + 1, stderr)
+        done = []
+
+        def rendered(*_args):
+            done.append(1)
+            bar.step(len(done))
+
+        bpy.app.handlers.render_write.append(rendered)
         try:
             bpy.ops.render.render(animation=True)
         except RuntimeError as e:
+            bar.end()
             stderr.write(f"script: render failed: {e}\n")
             return 1
         finally:
+            bar.end()
+            if rendered in bpy.app.handlers.render_write:
+                bpy.app.handlers.render_write.remove(rendered)
             scene.frame_start, scene.frame_end = saved_range
         if sess.error is not None:
             stderr.write(sess.error.format() + "\n")

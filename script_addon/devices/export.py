@@ -32,7 +32,7 @@ def draw_frame(device, view, geometries):
     return segs
 
 
-def export_frames(kind, output, frames):
+def export_frames(kind, output, frames, step=None):
     """Write ``frames`` (an iterable of ``(view, geometries)``) to a new device.
 
     ``kind`` is ``"regis"`` (``output``: the ``.rgs`` file) or ``"vs100"``
@@ -40,7 +40,8 @@ def export_frames(kind, output, frames):
     The iterable is consumed lazily, one frame at a time, so a caller may
     change the scene between frames. The device is closed even on an error.
     Returns the closed device (``frames``: how many were written; vs100:
-    ``paths``, the files).
+    ``paths``, the files). ``step(n)``, if given, is called after each frame
+    with the number written so far (progress).
     """
     if kind not in EXPORT_KINDS:
         raise ScriptRuntimeError(
@@ -51,6 +52,8 @@ def export_frames(kind, output, frames):
     try:
         for view, geometries in frames:
             draw_frame(device, view, geometries)
+            if step is not None:
+                step(device.frames)
     finally:
         device.close()
     return device
