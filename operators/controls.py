@@ -5,6 +5,8 @@
 ``script_anim.controls_reset``  give a program's sliders, menus and text fields
                                 their default values again
 ``script_anim.selection_pick``  pick an item of a program's ``selection`` menu
+``script_anim.report``          show a queued message in the Info area
+                                (``ui_state.report_info``: from property setters)
 
 Sliders, menus and text fields need no operator: they are properties of
 ``scene.script_anim.controls`` (see ``script_addon/bridge/ui_state.py``).
@@ -12,7 +14,7 @@ Sliders, menus and text fields need no operator: they are properties of
 
 from __future__ import annotations
 
-from bpy.props import IntProperty, StringProperty
+from bpy.props import EnumProperty, IntProperty, StringProperty
 from bpy.types import Operator
 
 from ..script_addon.bridge import session as S
@@ -83,5 +85,21 @@ class SCRIPT_ANIM_OT_selection_pick(Operator):
         return {"FINISHED"}
 
 
+class SCRIPT_ANIM_OT_report(Operator):
+    """Show a message of the Script add-on in the status bar and the Info editor"""
+
+    bl_idname = "script_anim.report"
+    bl_label = "Script Report"
+    bl_options = {"INTERNAL"}
+
+    level: EnumProperty(name="Level", items=(("INFO", "Info", ""), ("WARNING", "Warning", ""),
+                                             ("ERROR", "Error", "")), default="ERROR")
+    message: StringProperty(name="Message")
+
+    def execute(self, context):
+        self.report({self.level}, self.message)
+        return {"FINISHED"}
+
+
 classes = (SCRIPT_ANIM_OT_control_press, SCRIPT_ANIM_OT_controls_reset,
-           SCRIPT_ANIM_OT_selection_pick)
+           SCRIPT_ANIM_OT_selection_pick, SCRIPT_ANIM_OT_report)

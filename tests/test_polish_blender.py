@@ -240,3 +240,14 @@ def test_bake_and_exports_report_progress(addon, tmp_path):
     wp.step(2)
     wp.end()
     assert wp.done == 2
+
+
+def test_messages_from_sliders_go_to_the_info_area(addon):
+    from script_addon.bridge import ui_state
+    with pytest.raises(RuntimeError, match="boom"):       # an ERROR report reaches Python
+        bpy.ops.script_anim.report(level="ERROR", message="Script: boom")
+    assert bpy.ops.script_anim.report(level="INFO", message="fine") == {"FINISHED"}
+    ui_state.report_info("Script: track 'px' has no values")
+    assert ui_state._REPORTS == [("ERROR", "Script: track 'px' has no values")]
+    ui_state.flush_reports()                                # what the timer runs
+    assert ui_state._REPORTS == []

@@ -424,6 +424,32 @@ def run_settings(scene, context=None):
     return {"trusted": bool(prefs.trusted), "budget": float(prefs.budget), "options": options}
 
 
+# ------------------------------------------------------ reports to Info
+_REPORTS = []               # (level, message) waiting for the Info area
+
+
+def report_info(message, level="ERROR"):
+    """Report ``message`` in Blender's status bar and Info editor from code that
+    cannot (a property's update or setter): an operator reports it soon, from a
+    timer (:func:`flush_reports`)."""
+    _REPORTS.append((level, message))
+    if len(_REPORTS) == 1 and not bpy.app.background:
+        bpy.app.timers.register(flush_reports, first_interval=0.0)
+
+
+def flush_reports():
+    """Report what :func:`report_info` queued (``script_anim.report``)."""
+    while _REPORTS:
+        level, message = _REPORTS.pop(0)
+        try:
+            bpy.ops.script_anim.report(level=level, message=message)
+        except RuntimeError:
+            pass                  # an ERROR report raises in Python: it was reported
+        except Exception as e:  # noqa: BLE001 - never raise into Blender
+            print(f"Script: {message} ({type(e).__name__}: {e})")
+    return None
+
+
 # --------------------------------------------------------------- redraw
 def tag_redraw(kinds=("TEXT_EDITOR", "VIEW_3D")):
     """Redraw the editors that show Script panels."""
