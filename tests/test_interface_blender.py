@@ -69,9 +69,15 @@ def test_a_wait_holds_the_program_until_a_pick_answers_it(pick):
     assert ui.shown_view().plots["h"] == [(0, 0), (1, 1), (2, 4)]
     scene.frame_set(12)                         # still held, nothing printed again
     assert pick.done == 3 and list(pick.log) == log
+    # the timeline holds at the waiting frame (in Blender's UI from a timer)
+    from script_addon.bridge import ui_waits
+    ui_waits.hold_now(pick)
+    assert scene.frame_current == 4 == ui_waits.waiting_frame(pick)
+    assert pick.done == 3 and list(pick.log) == log
+    scene.frame_set(12)
     x, y = centre_of_item(ui, "objects", 2)
     assert overlay.click(scene, W, H, x, y)
-    assert pick.waiting is None
+    assert pick.waiting is None and pick.key not in ui_waits._HELD
     # the cycle ran again with the answer; its output before the wait is not repeated
     assert list(pick.log)[4:] == ["picked 2", "before t=4", "before t=5", "before t=6"]
     assert pick.rt.globals["k"] == 2.0
@@ -216,3 +222,30 @@ def test_the_empty_controls_panel_lists_every_kind(addon):
     for kind in KINDS:
         assert kind in text, kind
     assert not any(e[0] == "label" and e[2] for e in layout.log)   # nothing in red
+
+
+FRAMES = """
+selection("objects", "ball|cube|arm");
+push_selection("objects");
+initdisplay();
+script ui() { dial("rot", 0, 360, 90); vbar("speed", t, 0, 10); prompt("frame %g", t);
+              cleardisplay(); flushdisplay(); }
+play ui();
+"""
+
+
+def test_the_display_device_of_a_blender_session_shows_the_areas(addon, tmp_path):
+    out = tmp_path / "ui.rgs"
+    sess = S.run_text(new_text("frames.s", FRAMES), bpy.context.scene,
+                      options={"display": "regis", "output": str(out)})
+    bpy.context.scene.frame_set(4)
+    sess.rt.display.close()
+    frames = out.read_text().splitlines()
+    assert len(frames) == 4
+    terminal_out = tmp_path / "t.rgs"
+    rt = Runtime(out=io.StringIO().write, err=io.StringIO().write,
+                 options={"display": "regis", "output": str(terminal_out), "frames": 4})
+    rt.run_source(FRAMES, "frames.s")
+    rt.close()
+    assert frames == terminal_out.read_text().splitlines()     # the terminal's frames
+    assert all(f.count("V[") > 100 for f in frames)

@@ -251,3 +251,15 @@ def test_messages_from_sliders_go_to_the_info_area(addon):
     assert ui_state._REPORTS == [("ERROR", "Script: track 'px' has no values")]
     ui_state.flush_reports()                                # what the timer runs
     assert ui_state._REPORTS == []
+
+
+def test_a_render_of_a_program_that_waits_is_a_clear_error(tmp_path):
+    prog = tmp_path / "w.s"
+    prog.write_text('selection("m", "a|b");\nscript s() {\n  if (t == 1) wait_selection("m");\n}\n'
+                    'play s();\n')
+    res = subprocess.run([sys.executable, "-m", "script_addon", str(prog), "--render",
+                          str(tmp_path / "out"), "--frames", "1:3"], capture_output=True,
+                         text=True, timeout=300, cwd=str(ROOT))
+    assert res.returncode == 1
+    assert f"{prog}:3:15: error: the program waits for 'm' at frame 2" in res.stderr
+    assert "Traceback" not in res.stderr

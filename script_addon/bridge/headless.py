@@ -231,6 +231,13 @@ def render_main(args, stdout, stderr):
         if frames is None:
             stderr.write(sess.error.format() + "\n")
             return 1
+        if sess.waiting is not None:      # nobody can answer a wait here
+            w = sess.waiting
+            w.message = (f"the program waits for '{w.name}' at frame {sess.frame0 + w.cycle}, "
+                         "which a render cannot answer (sample the control instead: "
+                         "its value comes from --set)")
+            stderr.write(w.format() + "\n")
+            return 1
         motion = {"format": "script-motion", "version": 1, "program": path,
                   "fps": scene.render.fps, "frame_start": a, "frame_end": b,
                   "frames": frames}

@@ -155,34 +155,48 @@ def _screen_playing():
     return bool(screen is not None and screen.is_animation_playing)
 
 
+def waiting_frame(sess):
+    """The frame whose cycle waits (the timeline holds there)."""
+    return sess.frame0 + sess.waiting.cycle
+
+
+def hold_now(sess):
+    """Hold the timeline at the waiting frame: stop playback (remembering it
+    played) and go back to that frame if the timeline went past it."""
+    if sess.waiting is None:
+        return
+    _HELD.setdefault(sess.key, _screen_playing())
+    if _HELD[sess.key] and _screen_playing():
+        bpy.ops.screen.animation_cancel(restore_frame=False)
+    scene = sess.scene
+    frame = waiting_frame(sess)
+    if scene is not None and scene.frame_current > frame:
+        scene.frame_set(frame)
+
+
 def hold_timeline(sess):
-    """A session waits: stop playback at the waiting frame (from a timer:
-    not inside a frame handler)."""
+    """A session waits (seen by the frame handler): hold the timeline, from a
+    timer (a frame handler must not change the frame)."""
     if sess.waiting is None or sess.key in _HELD:
         return
-    _HELD[sess.key] = _screen_playing()
-    frame = sess.frame0 + sess.waiting.cycle
 
-    def stop():
+    def later():
         try:
-            if _HELD.get(sess.key) and _screen_playing():
-                bpy.ops.screen.animation_cancel(restore_frame=False)
-            scene = sess.scene
-            if scene is not None and scene.frame_current > frame:
-                scene.frame_set(frame)
+            hold_now(sess)
         except Exception as e:  # noqa: BLE001 - never raise into Blender
             print(f"Script: cannot hold the timeline: {type(e).__name__}: {e}")
         return None
 
-    if bpy.app.background:
-        return
-    bpy.app.timers.register(stop, first_interval=0.0)
+    if bpy.app.background:        # nobody to answer, nothing plays: just remember it
+        _HELD.setdefault(sess.key, False)
+    else:
+        bpy.app.timers.register(later, first_interval=0.0)
 
 
 def resume_timeline(sess):
     """The wait was answered: play again if the wait stopped playback."""
     was_playing = _HELD.pop(sess.key, False)
-    if not was_playing or bpy.app.background:
+    if not was_playing:
         return
 
     def play():
