@@ -6,7 +6,7 @@
                                 their default values again
 ``script_anim.selection_pick``  pick an item of a program's ``selection`` menu
 ``script_anim.report``          show a queued message in the Info area
-                                (``ui_state.report_info``: from property setters)
+                                (``bridge/reports.py``: from property setters)
 
 Sliders, menus and text fields need no operator: they are properties of
 ``scene.script_anim.controls`` (see ``script_addon/bridge/ui_state.py``).

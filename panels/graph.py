@@ -18,7 +18,7 @@ from bpy.props import FloatProperty, PointerProperty
 
 from ..script_addon.bridge import fcurve_tracks as FT
 from ..script_addon.bridge import track_tools as tools
-from ..script_addon.bridge import ui_state
+from ..script_addon.bridge import reports
 from ..script_addon.errors import ScriptError
 
 MAX_ROWS = 12          # marks listed around the selection / current frame
@@ -51,10 +51,10 @@ def _setter(name):
         try:
             tools.set_tcb(track, keys, **{name: value})
         except (tools.TrackEditError, ScriptError) as e:
-            ui_state.report_info(f"Script: {e}")          # the Info area, not the console
+            reports.report_info(f"Script: {e}")          # the Info area, not the console
         except Exception as e:  # noqa: BLE001 - a slider must never raise into Blender
-            ui_state.report_info(f"Script: internal error while setting {name}: "
-                                 f"{type(e).__name__}: {e}")
+            reports.report_info(f"Script: internal error while setting {name}: "
+                                f"{type(e).__name__}: {e}")
     return set_
 
 

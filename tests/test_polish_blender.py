@@ -243,7 +243,7 @@ def test_bake_and_exports_report_progress(addon, tmp_path):
 
 
 def test_messages_from_sliders_go_to_the_info_area(addon):
-    from script_addon.bridge import ui_state
+    from script_addon.bridge import reports as ui_state
     with pytest.raises(RuntimeError, match="boom"):       # an ERROR report reaches Python
         bpy.ops.script_anim.report(level="ERROR", message="Script: boom")
     assert bpy.ops.script_anim.report(level="INFO", message="fine") == {"FINISHED"}
@@ -263,3 +263,30 @@ def test_a_render_of_a_program_that_waits_is_a_clear_error(tmp_path):
     assert res.returncode == 1
     assert f"{prog}:3:15: error: the program waits for 'm' at frame 2" in res.stderr
     assert "Traceback" not in res.stderr
+
+
+KICK = """
+real kicks;
+script go() { if (button("kick")) kicks = kicks + 1; }
+play go();
+"""
+
+
+def test_undo_of_a_button_press_takes_the_press_back(addon):
+    scene = bpy.context.scene
+    S.run_text(new_text("kick.s", KICK), scene)
+    scene.frame_set(5)
+    bpy.ops.ed.undo_push(message="frame 5")
+    assert bpy.ops.script_anim.control_press("EXEC_DEFAULT", True, program="kick.s",
+                                             control="kick") == {"FINISHED"}
+    bpy.context.scene.frame_set(8)
+    sess = S.SESSIONS["kick.s"]
+    assert sess.rt.globals["kicks"] == 1.0
+    bpy.ops.ed.undo()                                   # the press is taken back
+    sess = S.SESSIONS["kick.s"]
+    bpy.context.scene.frame_set(8)
+    assert sess.rt.globals["kicks"] == 0.0
+    bpy.ops.ed.redo()                                   # and given back
+    sess = S.SESSIONS["kick.s"]
+    bpy.context.scene.frame_set(9)
+    assert sess.rt.globals["kicks"] == 1.0

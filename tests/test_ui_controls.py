@@ -46,7 +46,8 @@ def test_controls_start_at_their_defaults_and_are_stored(speed):
     assert list(speed.rt.controls) == ["speed", "kick", "shape", "who"]
     stored = {i.name: (i.kind, i.value, i.text) for i in bpy.context.scene.script_anim.controls}
     assert stored == {"speed": ("slider", 2.0, ""), "shape": ("menu", 0.0, ""),
-                      "who": ("textfield", 0.0, "nobody")}
+                      "who": ("textfield", 0.0, "nobody"), "kick": ("button", 0.0, "")}
+    assert item("kick").presses == ""          # a button keeps its presses (for undo)
     assert (item("speed").min, item("speed").max) == (0.0, 10.0)
     assert item("shape").items == "ball|cube|cone"
 

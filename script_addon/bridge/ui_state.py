@@ -123,6 +123,8 @@ class SCRIPT_ANIM_PG_control(PropertyGroup):
     min: FloatProperty(name="Minimum")
     max: FloatProperty(name="Maximum", default=1.0)
     items: StringProperty(name="Items", description="Menu items separated by '|'")
+    presses: StringProperty(name="Presses", description="Cycles of a button's presses in "
+                            "this run (undo takes a press back)")
     default_value: FloatProperty(name="Default")
     default_text: StringProperty(name="Default Text")
     choice: EnumProperty(name="Choice", items=_menu_items, get=_choice_get, set=_choice_set,
@@ -259,7 +261,28 @@ class BlenderUI(AreaInputs, pure_ui.TerminalUI):
         return value if isinstance(value, str) else control.default
 
     def pressed(self, control):
-        return self.cycle in self.presses.get(control.name, ())
+        if control.name not in self.presses:       # first read in this run: no presses
+            self.presses[control.name] = []
+            self._store_presses(control)
+        return self.cycle in self.presses[control.name]
+
+    def _store_presses(self, control):
+        """Keep a button's presses in the scene, so that undo takes them back."""
+        global _quiet
+        scene = self.scene
+        if scene is None:
+            return
+        try:
+            item = ensure_item(scene, self.session.key, control)
+            text = ",".join(str(c) for c in self.presses.get(control.name, ()))
+            if item.presses != text:
+                _quiet += 1
+                try:
+                    item.presses = text
+                finally:
+                    _quiet -= 1
+        except (AttributeError, RuntimeError, TypeError):
+            pass          # writing not allowed here: the history stays in memory
 
     def prompt(self, text):
         self.prompts[self.cycle] = text
@@ -315,6 +338,9 @@ class BlenderUI(AreaInputs, pure_ui.TerminalUI):
         """The panel's button ``name`` was pressed: 1 during the next cycle."""
         d = self._changed_at()
         self.presses[name] = [c for c in self.presses.get(name, []) if c < d] + [d]
+        control = (getattr(self.rt, "controls", None) or {}).get(name)
+        if control is not None:
+            self._store_presses(control)
         self.answer(name, 1.0)           # the answer of a wait_button
 
     def _find_item(self, name):
@@ -363,7 +389,31 @@ class BlenderUI(AreaInputs, pure_ui.TerminalUI):
             if value != value_at(hist, self.cycle):
                 self.changed(name, value)
                 changed = True
-        return changed
+        return self._resync_presses(scene) or changed
+
+    def _resync_presses(self, scene):
+        """Presses the undo took back (or redo gave back): the program runs
+        again from before the first one that differs."""
+        first = None
+        for name, cycles in self.presses.items():
+            item = find_item(scene, self.session.key, name)
+            if item is None:
+                continue
+            stored = [int(c) for c in item.presses.split(",") if c.strip()]
+            if stored != cycles:
+                diff = set(stored) ^ set(cycles)
+                d = min(diff)
+                first = d if first is None else min(first, d)
+                self.presses[name] = stored
+        if first is None:
+            return False
+        s = self.session
+        s.invalidate(first)
+        if s.done > first:                 # computed with the old presses: again
+            frame = scene.frame_current
+            s.seek(s.frame0 + first - 1)
+            s.seek(frame)
+        return True
 
 
 def blender_ui(rt):
@@ -422,32 +472,6 @@ def run_settings(scene, context=None):
              if p.strip()]
     options = {"display": kind, "output": output_path(scene, kind), "path": paths}
     return {"trusted": bool(prefs.trusted), "budget": float(prefs.budget), "options": options}
-
-
-# ------------------------------------------------------ reports to Info
-_REPORTS = []               # (level, message) waiting for the Info area
-
-
-def report_info(message, level="ERROR"):
-    """Report ``message`` in Blender's status bar and Info editor from code that
-    cannot (a property's update or setter): an operator reports it soon, from a
-    timer (:func:`flush_reports`)."""
-    _REPORTS.append((level, message))
-    if len(_REPORTS) == 1 and not bpy.app.background:
-        bpy.app.timers.register(flush_reports, first_interval=0.0)
-
-
-def flush_reports():
-    """Report what :func:`report_info` queued (``script_anim.report``)."""
-    while _REPORTS:
-        level, message = _REPORTS.pop(0)
-        try:
-            bpy.ops.script_anim.report(level=level, message=message)
-        except RuntimeError:
-            pass                  # an ERROR report raises in Python: it was reported
-        except Exception as e:  # noqa: BLE001 - never raise into Blender
-            print(f"Script: {message} ({type(e).__name__}: {e})")
-    return None
 
 
 # --------------------------------------------------------------- redraw
