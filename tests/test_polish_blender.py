@@ -290,3 +290,19 @@ def test_undo_of_a_button_press_takes_the_press_back(addon):
     sess = S.SESSIONS["kick.s"]
     bpy.context.scene.frame_set(9)
     assert sess.rt.globals["kicks"] == 1.0
+
+
+def test_the_panels_redraw_after_a_graph_editor_edit(addon, monkeypatch):
+    from script_addon.bridge import ui_state
+    from test_fcurve_edits import PROGRAM as TRACKS
+    from test_fcurve_util import run, tick
+    sess = run(TRACKS)
+    bpy.context.scene.frame_set(13)
+    tick()
+    redraws = []
+    monkeypatch.setattr(ui_state, "tag_redraw", lambda *a: redraws.append(a))
+    fc = sess.rt.G["v_px"].curve(0)
+    fc.keyframe_points[2].co = (20.0, -3.0)          # as the Graph Editor does it
+    fc.update()
+    tick()
+    assert redraws == [()]                           # the Text Editor's panels included

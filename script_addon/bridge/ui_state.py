@@ -512,10 +512,18 @@ def on_frame_change_post(scene, depsgraph=None):
         print(f"Script: internal error in the panel update: {type(e).__name__}: {e}")
 
 
+def _animation_changed(depsgraph):
+    """Did an Action change (a Graph Editor edit of a track)?"""
+    return depsgraph is not None and any(isinstance(u.id, bpy.types.Action)
+                                         for u in depsgraph.updates)
+
+
 @persistent
 def on_depsgraph_update_post(scene, depsgraph=None):
     try:
-        if check_locators(scene):
+        moved = check_locators(scene)
+        # a Graph Editor edit recomputes the program: its log and events redraw
+        if moved or (_animation_changed(depsgraph) and S.sessions_of(scene)):
             tag_redraw()
     except Exception as e:  # noqa: BLE001
         print(f"Script: internal error while reading locators: {type(e).__name__}: {e}")
