@@ -19,6 +19,7 @@ from bpy.types import Operator
 
 from ..script_addon.bridge import session as S
 from ..script_addon.bridge import ui_state
+from ..script_addon.bridge.i18n import rpt
 
 
 def _session(context, program):
@@ -42,7 +43,7 @@ class SCRIPT_ANIM_OT_control_press(Operator):
         sess = _session(context, self.program)
         ui = ui_state.ui_of_session(sess)
         if ui is None or self.control not in getattr(sess.rt, "controls", {}):
-            self.report({"WARNING"}, f"No running program has a button '{self.control}'")
+            self.report({"WARNING"}, rpt("No running program has a button '%s'") % self.control)
             return {"CANCELLED"}
         ui.press(self.control)
         ui_state.tag_redraw()
@@ -79,7 +80,7 @@ class SCRIPT_ANIM_OT_selection_pick(Operator):
         sess = _session(context, self.program)
         ui = ui_state.ui_of_session(sess)
         if ui is None or not ui.pick(self.control, self.index):
-            self.report({"WARNING"}, f"No running program has a menu '{self.control}'")
+            self.report({"WARNING"}, rpt("No running program has a menu '%s'") % self.control)
             return {"CANCELLED"}
         ui_state.tag_redraw()
         return {"FINISHED"}
@@ -97,7 +98,7 @@ class SCRIPT_ANIM_OT_report(Operator):
     message: StringProperty(name="Message")
 
     def execute(self, context):
-        self.report({self.level}, self.message)
+        self.report({self.level}, rpt(self.message))
         return {"FINISHED"}
 
 

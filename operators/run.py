@@ -24,6 +24,7 @@ from bpy.props import StringProperty
 from bpy.types import Operator
 
 from ..script_addon.bridge import session as S
+from ..script_addon.bridge.i18n import rpt
 from ..script_addon.bridge import ui_state
 
 
@@ -85,22 +86,22 @@ class SCRIPT_ANIM_OT_run_text(Operator):
     def execute(self, context):
         text = text_of(context, self.text)
         if text is None:
-            self.report({"ERROR"}, "No text to run: open a Script program in the Text Editor")
+            self.report({"ERROR"}, rpt("No text to run: open a Script program in the Text Editor"))
             return {"CANCELLED"}
         scene = context.scene
         try:
             sess = S.run_text(text, scene, **ui_state.run_settings(scene, context))
         except Exception as e:  # noqa: BLE001 - never raise into Blender
-            self.report({"ERROR"}, f"Script: internal error: {type(e).__name__}: {e}")
+            self.report({"ERROR"}, rpt("Script: internal error: %s: %s") % (type(e).__name__, e))
             return {"CANCELLED"}
         ui_state.tag_redraw()
         if sess.error is not None:
             jump_to_error(text, sess.error, getattr(context, "space_data", None))
-            self.report({"ERROR"}, first_line(sess.error))
+            self.report({"ERROR"}, rpt(first_line(sess.error)))
             return {"CANCELLED"}
         plays = len(sess.roots)
-        self.report({"INFO"}, f"Ran {text.name}" + (f": {plays} play(s) on the timeline"
-                                                   if plays else ""))
+        self.report({"INFO"}, rpt("Ran %s: %d play(s) on the timeline") % (text.name, plays)
+                    if plays else rpt("Ran %s") % text.name)
         return {"FINISHED"}
 
 
@@ -135,7 +136,7 @@ class SCRIPT_ANIM_OT_stop(Operator):
         sessions = [sess] if sess is not None else S.sessions_of(context.scene)
         sessions = [s for s in sessions if s.rt is not None]
         if not sessions:
-            self.report({"WARNING"}, "No Script program is running")
+            self.report({"WARNING"}, rpt("No Script program is running"))
             return {"CANCELLED"}
         for s in sessions:
             s.stop()
@@ -155,12 +156,12 @@ class SCRIPT_ANIM_OT_reset(Operator):
     def execute(self, context):
         sess = session_of(context, self.text)
         if sess is None:
-            self.report({"WARNING"}, "This text has not been run")
+            self.report({"WARNING"}, rpt("This text has not been run"))
             return {"CANCELLED"}
         try:
             sess.reset()
         except Exception as e:  # noqa: BLE001
-            self.report({"ERROR"}, f"Script: internal error: {type(e).__name__}: {e}")
+            self.report({"ERROR"}, rpt("Script: internal error: %s: %s") % (type(e).__name__, e))
             return {"CANCELLED"}
         ui_state.tag_redraw()
         return {"FINISHED"}
@@ -177,12 +178,12 @@ class SCRIPT_ANIM_OT_log_to_text(Operator):
     def execute(self, context):
         sess = session_of(context, self.text)
         if sess is None:
-            self.report({"WARNING"}, "This text has not been run")
+            self.report({"WARNING"}, rpt("This text has not been run"))
             return {"CANCELLED"}
         name = f"{sess.key} log"
         log = bpy.data.texts.get(name) or bpy.data.texts.new(name)
         log.from_string("\n".join(sess.log) + "\n")
-        self.report({"INFO"}, f"Log copied to the text '{log.name}'")
+        self.report({"INFO"}, rpt("Log copied to the text '%s'") % log.name)
         return {"FINISHED"}
 
 

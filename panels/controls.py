@@ -16,11 +16,11 @@ next frame (see ``script_addon/bridge/ui_state.py``); values are saved in the
 
 from __future__ import annotations
 
-from bpy.app.translations import pgettext_iface as _t
 from bpy.types import Panel
 
 from ..script_addon.bridge import session as S
 from ..script_addon.bridge import ui_state
+from ..script_addon.bridge.i18n import iface as _t
 
 CATEGORY = "Script"
 
@@ -99,9 +99,9 @@ def draw_controls(layout, context):
                 op.program = sess.key
                 op.control = control.name
             elif control.kind == "locator":
-                where = "3D cursor" if control.name == "cursor" else control.name
+                where = _t("3D cursor") if control.name == "cursor" else control.name
                 if extra is None:
-                    col.label(text=f"{where}: not read yet", icon="EMPTY_AXIS")
+                    col.label(text=_t("%s: not read yet") % where, icon="EMPTY_AXIS")
                 else:
                     x, y, z = extra
                     col.label(text=f"{where}: {x:.3g}, {y:.3g}, {z:.3g}", icon="EMPTY_AXIS")
@@ -109,7 +109,7 @@ def draw_controls(layout, context):
                 u, v = extra if extra is not None else (0.5, 0.5)
                 col.label(text=f"{control.name}: {u:.2f}, {v:.2f}", icon="PIVOT_CURSOR")
             elif item is None:
-                col.label(text=f"{control.name}: not read yet")
+                col.label(text=_t("%s: not read yet") % control.name)
             elif control.kind == "selection":
                 _draw_selection(col, sess, control, item)
             elif control.kind in ("slider", "dial"):

@@ -18,6 +18,7 @@ import bpy
 from bpy.types import Panel
 
 from ..script_addon.bridge import session as S
+from ..script_addon.bridge.i18n import iface as _t
 from ..script_addon.runtime import events as _events
 
 LOG_LINES = 12
@@ -41,19 +42,19 @@ def session_of_text(text):
 def status_lines(sess, scene):
     """One or two lines on the state of the program of the panel's text."""
     if sess is None or sess.rt is None:
-        return ["Not running: press Run Program"]
+        return [_t("Not running: press Run Program")]
     frame = scene.frame_current
     live = sum(1 for r in sess.roots if not r.dead)
     lines = []
     if sess.error is not None:
-        lines.append("Stopped by an error")
+        lines.append(_t("Stopped by an error"))
     elif sess.roots:
-        lines.append(f"{live} of {len(sess.roots)} play(s) running, frame {frame} "
-                     f"(cycle {sess.cycles_for(frame)})")
+        lines.append(_t("%d of %d play(s) running, frame %d (cycle %d)")
+                     % (live, len(sess.roots), frame, sess.cycles_for(frame)))
     else:
-        lines.append("Ran; no play is bound to the timeline")
+        lines.append(_t("Ran; no play is bound to the timeline"))
     if sess.rt.interrupted:
-        lines.append("Stop requested: interrupt() is 1")
+        lines.append(_t("Stop requested: interrupt() is 1"))
     return lines
 
 

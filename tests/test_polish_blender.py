@@ -306,3 +306,34 @@ def test_the_panels_redraw_after_a_graph_editor_edit(addon, monkeypatch):
     fc.update()
     tick()
     assert redraws == [()]                           # the Text Editor's panels included
+
+
+I18N_MODULES = ("operators/run.py", "operators/controls.py", "operators/overlay.py",
+                "panels/controls.py", "panels/text.py")
+
+
+@pytest.mark.parametrize("path", I18N_MODULES)
+def test_ui_strings_go_through_the_translation_api(path):
+    """Reports go through rpt(); labels made from a format translate the format
+    (literal labels Blender translates itself)."""
+    import ast
+    tree = ast.parse((ROOT / path).read_text())
+
+    def translated(node):
+        if isinstance(node, ast.BinOp) and isinstance(node.op, ast.Mod):
+            node = node.left
+        if isinstance(node, ast.IfExp):
+            return translated(node.body) and translated(node.orelse)
+        return isinstance(node, ast.Call) and getattr(node.func, "id", "") in ("rpt", "_t")
+
+    for node in ast.walk(tree):
+        if not isinstance(node, ast.Call) or not isinstance(node.func, ast.Attribute):
+            continue
+        if node.func.attr == "report" and len(node.args) == 2:
+            assert translated(node.args[1]), f"{path}:{node.lineno}: report not translated"
+        if node.func.attr == "label":
+            for kw in node.keywords:
+                if kw.arg == "text" and isinstance(kw.value, ast.JoinedStr):
+                    texts = [v for v in kw.value.values if isinstance(v, ast.Constant)
+                             and v.value.strip(" :,")]
+                    assert not texts, f"{path}:{node.lineno}: words in an f-string label"
