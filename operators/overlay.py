@@ -40,7 +40,9 @@ class SCRIPT_ANIM_OT_overlay_click(Operator):
         if region is None or region.type != "WINDOW":
             return {"PASS_THROUGH"}
         self.x, self.y = event.mouse_region_x, event.mouse_region_y
-        if not overlay.click(context.scene, region.width, region.height, self.x, self.y):
+        inset = overlay.region_insets(context.area)
+        if not overlay.click(context.scene, region.width, region.height, self.x, self.y,
+                             inset):
             return {"PASS_THROUGH"}
         return {"FINISHED"}
 

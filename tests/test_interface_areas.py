@@ -271,3 +271,22 @@ def test_the_interface_sample_picks_turns_plots_and_shows_speed(monkeypatch):
     assert seen[13]["cylinder"][0] == pytest.approx(3.0)           # it hops
     assert seen[13]["cylinder"][1] == pytest.approx(math.pi / 2)   # turned by the dial
     assert seen[13]["ball"][0] == 0.0                               # the others rest
+
+
+def test_an_inset_keeps_the_screen_off_the_edges():
+    menu = Element("selection", "m", 0, 0, ("a", "b"))
+    dial = Element("dial", "d", 0.0, 10.0)
+    pad = Element("locator2", "p")
+    view = View(elements=[menu, dial, pad], values={"d": 5.0}, enabled={}, prompt="hi")
+    plain = L.layout(view, 800, 600)
+    inset = L.layout(view, 840, 650, inset=(30, 20, 10, 30))
+    assert [p.kind for p in inset.prims] == [p.kind for p in plain.prims]
+    for a, b in zip(plain.prims, inset.prims):
+        assert b.pts == tuple(v + (30 if i % 2 == 0 else 20) for i, v in enumerate(a.pts))
+    assert len(plain.hits) == 4
+    for h in plain.hits:
+        x, y = (h.rect[0] + h.rect[2]) / 2 + 1, (h.rect[1] + h.rect[3]) / 2 + 1
+        assert L.hit_test(plain, x, y) is not None
+        assert L.hit_test(inset, x + 30, y + 20) == L.hit_test(plain, x, y)
+    cx, cy, _, _ = next(h for h in plain.hits if h.kind == "dial").data
+    assert L.hit_test(inset, cx + 30, cy + 20 + 10)[2] == pytest.approx(5.0)

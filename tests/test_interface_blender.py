@@ -249,3 +249,19 @@ def test_the_display_device_of_a_blender_session_shows_the_areas(addon, tmp_path
     rt.close()
     assert frames == terminal_out.read_text().splitlines()     # the terminal's frames
     assert all(f.count("V[") > 100 for f in frames)
+
+
+def test_the_overlay_keeps_off_the_toolbar_sidebar_and_header(addon):
+    window = bpy.context.window_manager.windows[0]
+    area = window.screen.areas[0]
+    area.type = "VIEW_3D"
+    inset = overlay.region_insets(area)
+    assert len(inset) == 4 and all(v >= 0 for v in inset)
+    prefs = bpy.context.preferences
+    old = prefs.system.use_region_overlap
+    try:
+        prefs.system.use_region_overlap = False
+        assert overlay.region_insets(area) == (0, 0, 0, 0)
+    finally:
+        prefs.system.use_region_overlap = old
+    assert overlay.region_insets(None) == (0, 0, 0, 0)

@@ -53,9 +53,32 @@ def ui_for_scene(scene):
     return found
 
 
-def region_layout(ui, width, height, now=None):
+def region_layout(ui, width, height, now=None, inset=(0, 0, 0, 0)):
     """The layout of ``ui``'s screen on a ``width`` x ``height`` region."""
-    return layout(ui.shown_view(), width, height, frozenset(ui.blinking(now)))
+    return layout(ui.shown_view(), width, height, frozenset(ui.blinking(now)), inset)
+
+
+def region_insets(area, preferences=None):
+    """``(left, bottom, right, top)`` pixels of the viewport's window region that
+    its toolbar, sidebar and headers cover (with region overlap on), so the
+    screen areas are not drawn under them."""
+    prefs = preferences or bpy.context.preferences
+    if area is None or not getattr(prefs.system, "use_region_overlap", False):
+        return (0, 0, 0, 0)
+    left = right = top = bottom = 0
+    for r in area.regions:
+        if r.width <= 1 or r.height <= 1:
+            continue                      # hidden
+        if r.type == "TOOLS":
+            left = max(left, r.width)
+        elif r.type == "UI":
+            right = max(right, r.width)
+        elif r.type in ("HEADER", "TOOL_HEADER"):
+            if r.alignment == "BOTTOM":
+                bottom += r.height
+            else:
+                top += r.height
+    return (left, bottom, right, top)
 
 
 def batches(lay):
@@ -92,7 +115,8 @@ def draw():
         region = context.region
         if ui is None or region is None:
             return
-        _draw_layout(region_layout(ui, region.width, region.height))
+        inset = region_insets(context.area)
+        _draw_layout(region_layout(ui, region.width, region.height, inset=inset))
     except Exception as e:  # noqa: BLE001 - never raise into Blender's drawing
         if not getattr(draw, "_reported", False):
             draw._reported = True
@@ -125,12 +149,12 @@ def _draw_layout(lay):
     gpu.state.blend_set("NONE")
 
 
-def click(scene, width, height, x, y):
+def click(scene, width, height, x, y, inset=(0, 0, 0, 0)):
     """A click at region pixel ``(x, y)``: True if the overlay took it."""
     ui = ui_for_scene(scene)
     if ui is None:
         return False
-    hit = hit_test(region_layout(ui, width, height), x, y)
+    hit = hit_test(region_layout(ui, width, height, inset=inset), x, y)
     if hit is None:
         return False
     name, kind, value = hit

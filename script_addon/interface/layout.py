@@ -353,10 +353,17 @@ def _view_area(lay, view, x0, top, bottom):
 
 
 # ------------------------------------------------------------------ main
-def layout(view, width, height, blink=frozenset()):
+def layout(view, width, height, blink=frozenset(), inset=(0, 0, 0, 0)):
     """Place ``view`` on a ``width`` x ``height`` rectangle (see the module doc).
 
-    ``blink`` holds ``(menu name, item index)`` pairs lit by a pick's flash."""
+    ``blink`` holds ``(menu name, item index)`` pairs lit by a pick's flash.
+    ``inset`` (left, bottom, right, top) keeps the screen off the edges (the
+    viewport's toolbar, sidebar and header drawn over it)."""
+    left_in, bottom_in, right_in, top_in = (max(0.0, float(v)) for v in inset)
+    if any((left_in, bottom_in, right_in, top_in)):
+        inner = layout(view, max(1.0, width - left_in - right_in),
+                       max(1.0, height - bottom_in - top_in), blink)
+        return _shifted(inner, left_in, bottom_in, width, height)
     lay = Layout(float(width), float(height))
     on = view.enabled
     top = height - M
@@ -383,6 +390,26 @@ def layout(view, width, height, blink=frozenset()):
         if rect is not None:
             lay.areas["control"] = rect
     return lay
+
+
+def _shifted(lay, dx, dy, width, height):
+    """``lay`` moved by ``(dx, dy)`` onto a ``width`` x ``height`` rectangle."""
+    def move(pts):
+        return tuple(v + (dx if i % 2 == 0 else dy) for i, v in enumerate(pts))
+    out = Layout(float(width), float(height), hidden=list(lay.hidden))
+    for p in lay.prims:
+        out.prims.append(Prim(p.kind, p.role, move(p.pts), p.text))
+    for h in lay.hits:
+        data = h.data
+        if h.kind in ("dial", "slider", "point"):
+            n = {"dial": 2, "slider": 0, "point": 2}[h.kind]
+            if h.kind == "slider":              # x0, x1 are both x
+                data = (data[0] + dx, data[1] + dx) + data[2:]
+            else:
+                data = move(data[:n]) + data[n:]
+        out.hits.append(Hit(move(h.rect), h.name, h.kind, data))
+    out.areas = {k: move(r) for k, r in lay.areas.items()}
+    return out
 
 
 def hit_test(lay, x, y):
