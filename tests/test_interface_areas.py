@@ -290,3 +290,14 @@ def test_an_inset_keeps_the_screen_off_the_edges():
         assert L.hit_test(inset, x + 30, y + 20) == L.hit_test(plain, x, y)
     cx, cy, _, _ = next(h for h in plain.hits if h.kind == "dial").data
     assert L.hit_test(inset, cx + 30, cy + 20 + 10)[2] == pytest.approx(5.0)
+
+
+def test_wait_locator_reads_a_point_and_menu_items_can_be_symbols():
+    _, out, err = run('script s() { print("%g %g %g\\n", wait_locator("cursor"), '
+                      'locator("cursor", 1), locator("cursor", 2)); stop; } play s();',
+                      stdin="1, 2 3\n")
+    assert out == "1 2 3\n" and "cursor (x,y,z)? " in err
+    menu = Element("selection", "m", 0, 0, ("@circle", "@cross", "word"))
+    lay = L.layout(View(elements=[menu], values={"m": 0.0}, enabled={}), 640, 480)
+    assert lay.texts() == ["m [1]", "word"]                # the symbols are drawn
+    assert any(p.kind == "lines" and p.role == "inverse" for p in lay.prims)

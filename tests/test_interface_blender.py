@@ -265,3 +265,17 @@ def test_the_overlay_keeps_off_the_toolbar_sidebar_and_header(addon):
     finally:
         prefs.system.use_region_overlap = old
     assert overlay.region_insets(None) == (0, 0, 0, 0)
+
+
+def test_wait_locator_holds_until_the_cursor_moves(addon):
+    scene = bpy.context.scene
+    scene.cursor.location = (0, 0, 0)
+    sess = S.run_text(new_text("where.s", 'real x, z;\nscript s() {\n  if (t == 2) {\n'
+                                          '    x = wait_locator("cursor"); '
+                                          'z = locator("cursor", 2);\n  }\n}\nplay s();'), scene)
+    scene.frame_set(6)
+    assert sess.waiting is not None and sess.waiting.how == "point3" and sess.done == 2
+    scene.cursor.location = (1.5, 2.0, 3.0)
+    assert ui_state.check_locators(scene)        # what the depsgraph handler does
+    assert sess.waiting is None
+    assert (sess.rt.globals["x"], sess.rt.globals["z"]) == (1.5, 3.0)

@@ -365,7 +365,7 @@ class BlenderUI(AreaInputs, pure_ui.TerminalUI):
         A move is measured from the last sample, not from the value at the
         current cycle: going back in time does not move anything."""
         moved = False
-        for name, hist in self.points.items():
+        for name, hist in list(self.points.items()):
             point = self.live_point(name)
             if point is None:
                 continue
@@ -373,6 +373,7 @@ class BlenderUI(AreaInputs, pure_ui.TerminalUI):
             if max(abs(a - b) for a, b in zip(point, old)) > 1e-7:
                 record(hist, self._changed_at(), point)
                 moved = True
+                self.answer(name, point)         # the answer of a wait_locator
         return moved
 
     def resync(self):

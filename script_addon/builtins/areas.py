@@ -5,7 +5,8 @@ inclusive), ``selected`` asks about one item, ``push_selection`` /
 ``pop_selection`` walk a hierarchy of menus, ``wait_selection`` waits for a
 pick. The parameter-control area: ``dial`` (a valuator), ``locator2`` (a 2-D
 locator), besides ``slider`` and ``button`` of builtins/ui.py. Waits:
-``wait_button``, ``wait_value``, ``wait_text``, ``wait_point``. The data
+``wait_button``, ``wait_value``, ``wait_text``, ``wait_point``,
+``wait_locator`` (the 3-D locator). The data
 viewing area: ``textlabel``, ``symbol``, ``vbar``, ``hbar``, ``scale``, ``pie``,
 ``plot`` / ``clearplot``. ``enable_area`` / ``disable_area`` switch an area on
 and off.
@@ -210,6 +211,20 @@ def wait_point(rt, name):
     point = tuple(float(v) for v in ui.wait(c, "point"))
     ui.answers[name] = point
     show(rt, "locator2", name, point)
+    return point[0]
+
+
+@builtin("wait_locator", "s", "Wait until the 3-D locator NAME (an object, or \"cursor\") "
+         "moves (\"x,y,z\" on standard input in the terminal); returns its x, "
+         "locator(NAME, 1) and locator(NAME, 2) give y and z.", GROUP)
+def wait_locator(rt, name):
+    if not name:
+        raise ScriptRuntimeError("wait_locator: a locator needs an object name or \"cursor\"")
+    c = declare(rt, Control("locator", name, 0.0, 0.0, 0.0))
+    ui = ui_of(rt)
+    ui.locator(name)                     # sampled first: a move is measured from here
+    point = tuple(float(v) for v in ui.wait(c, "point3"))
+    ui.answers[name] = point
     return point[0]
 
 

@@ -197,14 +197,15 @@ def apply_pick(control, old, index) -> float:
 
 
 _HINTS = {"pick": None, "press": "press Enter", "value": None, "text": "a line of text",
-          "point": "u,v from 0 to 1"}
+          "point": "u,v from 0 to 1", "point3": "x,y,z"}
 
 
 def ask_terminal(ui, control, how):
     """The answer of a wait, read from standard input: one line.
 
     ``pick``: an item or its index; ``press``: any line; ``value``: a number
-    (clamped to the control's range); ``text``: the line; ``point``: ``u,v``."""
+    (clamped to the control's range); ``text``: the line; ``point``: ``u,v``;
+    ``point3``: ``x,y,z``."""
     rt = ui.rt
     err = getattr(rt, "_err", None) or sys.stderr.write
     stream = getattr(rt, "_stdin", None) or sys.stdin
@@ -234,6 +235,8 @@ def ask_terminal(ui, control, how):
     if how == "point":
         u, v, _ = parse_point(control.name, line)
         return (clamp(u, 0.0, 1.0), clamp(v, 0.0, 1.0))
+    if how == "point3":
+        return parse_point(control.name, line)
     return line
 
 
@@ -290,6 +293,8 @@ class TerminalUI:
             err(text if text.endswith("\n") else text + "\n")
 
     def locator(self, name: str) -> tuple:
+        if name in self.answers:                # a wait_locator's answer
+            return self.answers[name]
         text = self.sets.get(name)
         return (0.0, 0.0, 0.0) if text is None else parse_point(name, text)
 

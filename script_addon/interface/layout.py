@@ -20,7 +20,8 @@ The screen::
     | prompt area                                                 |
     +-------------------------------------------------------------+
 
-Roles name colours: ``fg`` ``dim`` ``bg`` ``accent`` ``inverse`` (text on an
+A menu item written ``@circle`` (``@`` and a symbol's name) is drawn as
+that graphical symbol. Roles name colours: ``fg`` ``dim`` ``bg`` ``accent`` ``inverse`` (text on an
 ``fg`` fill: a selected menu item) and ``blink`` (a picked item's flash).
 """
 
@@ -28,6 +29,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+
+from .board import SYMBOLS
 
 M = 8            # margin
 ROW = 20         # menu row, label height
@@ -152,7 +155,10 @@ def _menu_area(lay, view, x0, top, blink):
                 role = "inverse"
             else:
                 lay.add("frame", "dim", rect)
-            lay.add("text", role, (x0 + 8, y + 6), fit(item, MENU_W - 12))
+            if item.startswith("@") and item[1:] in SYMBOLS:     # an item as a symbol
+                _symbol(lay, item[1:], x0 + 8, y + 3, ROW - 6, role)
+            else:
+                lay.add("text", role, (x0 + 8, y + 6), fit(item, MENU_W - 12))
             lay.hits.append(Hit(rect, menu.name, "pick", (i,)))
         bottom = y
     return (x0, bottom, x0 + MENU_W, top)
@@ -232,7 +238,7 @@ def _control_area(lay, view, x0, x1, y0, top):
     return (x0, y0, x0 + min(n, per_row) * CELL_W, y0 + used_rows * CELL_H)
 
 
-def _symbol(lay, shape, x, y, s):
+def _symbol(lay, shape, x, y, s, role="accent"):
     cx, cy, h = x + s / 2, y + s / 2, s / 2
     if shape == "circle":
         pts = []
@@ -240,17 +246,17 @@ def _symbol(lay, shape, x, y, s):
             a0, a1 = 2 * math.pi * k / 24, 2 * math.pi * (k + 1) / 24
             pts += [cx + h * math.cos(a0), cy + h * math.sin(a0),
                     cx + h * math.cos(a1), cy + h * math.sin(a1)]
-        lay.add("lines", "accent", pts)
+        lay.add("lines", role, pts)
     elif shape == "square":
-        lay.add("frame", "accent", (x, y, x + s, y + s))
+        lay.add("frame", role, (x, y, x + s, y + s))
     elif shape == "triangle":
-        lay.add("poly", "accent", (x, y, x + s, y, cx, y + s))
+        lay.add("poly", role, (x, y, x + s, y, cx, y + s))
     elif shape == "diamond":
-        lay.add("poly", "accent", (cx, y, x + s, cy, cx, y + s, x, cy))
+        lay.add("poly", role, (cx, y, x + s, cy, cx, y + s, x, cy))
     elif shape == "cross":
-        lay.add("lines", "accent", (x, y, x + s, y + s, x, y + s, x + s, y))
+        lay.add("lines", role, (x, y, x + s, y + s, x, y + s, x + s, y))
     else:                                          # arrow, pointing right
-        lay.add("lines", "accent", (x, cy, x + s, cy, x + s, cy, x + s - h, cy + h / 2,
+        lay.add("lines", role, (x, cy, x + s, cy, x + s, cy, x + s - h, cy + h / 2,
                                     x + s, cy, x + s - h, cy - h / 2))
 
 
