@@ -279,3 +279,15 @@ def test_wait_locator_holds_until_the_cursor_moves(addon):
     assert ui_state.check_locators(scene)        # what the depsgraph handler does
     assert sess.waiting is None
     assert (sess.rt.globals["x"], sess.rt.globals["z"]) == (1.5, 3.0)
+
+
+def test_a_bake_past_an_unanswered_wait_fails_and_leaves_the_scene(pick):
+    scene = bpy.context.scene
+    with pytest.raises(RuntimeError, match="waits for 'objects' at frame 4: answer it"):
+        bpy.ops.script_anim.bake(use_scene_range=False, frame_start=1, frame_end=10)
+    assert "pick.s" in S.SESSIONS and S.SESSIONS["pick.s"].bound
+    scene.frame_set(6)
+    ui = ui_state.ui_of_session(pick)
+    assert overlay.click(scene, W, H, *centre_of_item(ui, "objects", 0))
+    assert bpy.ops.script_anim.bake(use_scene_range=False, frame_start=1,
+                                    frame_end=10) == {"FINISHED"}

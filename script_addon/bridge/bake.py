@@ -185,6 +185,11 @@ def evaluate(session, frame_start, frame_end, step=None):
             if not session.seek(frame_start + i, sync=False):
                 failed = session.error
                 break
+            if session.waiting is not None:   # a wait nobody answered: no frames past it
+                failed = session.waiting
+                failed.message = (f"the program waits for '{failed.name}' at frame "
+                                  f"{session.frame0 + failed.cycle}: answer it, then bake")
+                break
             _record(world, samples, i)
             if step is not None:
                 step(i + 1)
