@@ -86,7 +86,7 @@ def batches(lay):
     tris, lines, texts = {}, {}, []
     for p in lay.prims:
         q = p.pts
-        if p.kind == "rect":
+        if p.kind in ("rect", "backdrop"):
             x0, y0, x1, y1 = q
             tris.setdefault(p.role, []).extend(
                 [(x0, y0), (x1, y0), (x1, y1), (x0, y0), (x1, y1), (x0, y1)])

@@ -49,7 +49,8 @@ BLINK_PERIOD = 0.15
 
 @dataclass(frozen=True)
 class Prim:
-    """A drawing primitive: ``rect`` (filled) / ``frame`` x0 y0 x1 y1;
+    """A drawing primitive: ``rect`` (filled) / ``frame`` / ``backdrop`` (a
+    translucent ground, drawn by the overlay only) x0 y0 x1 y1;
     ``lines`` x0 y0 x1 y1 ...; ``poly`` (filled, convex) x y x y ...;
     ``text`` x y (baseline start) with ``text``."""
 
@@ -232,7 +233,8 @@ def _control_area(lay, view, x0, x1, y0, top):
         shown = "" if e.kind in ("button", "locator2") else f" {fmt(float(value or 0.0))}"
         if e.kind == "locator2" and isinstance(value, tuple):
             shown = f" {value[0]:.2f},{value[1]:.2f}"
-        lay.add("text", "fg", (x + 6, y + 6), fit(e.name + shown, CELL_W - 12))
+        caption = fit(e.name + shown, CELL_W - 12)
+        lay.add("text", "fg", (x + (CELL_W - text_width(caption)) / 2, y + 6), caption)
     n = min(len(cells), per_row * rows)
     used_rows = (n + per_row - 1) // per_row
     return (x0, y0, x0 + min(n, per_row) * CELL_W, y0 + used_rows * CELL_H)
@@ -395,6 +397,9 @@ def layout(view, width, height, blink=frozenset(), inset=(0, 0, 0, 0)):
         rect = _control_area(lay, view, left, right, bottom, top)
         if rect is not None:
             lay.areas["control"] = rect
+    # a translucent backdrop under each area (the overlay; line devices skip it)
+    lay.prims[:0] = [Prim("backdrop", "bg", (r[0] - 4, r[1] - 4, r[2] + 4, r[3] + 4))
+                     for r in lay.areas.values()]
     return lay
 
 

@@ -99,6 +99,8 @@ def layout_segments(lay):
     """An (m, 4) array of the segments that draw ``lay`` on a line device."""
     segs = []
     for p in lay.prims:
+        if p.kind == "backdrop":              # the overlay's ground: not on a terminal
+            continue
         if p.kind == "text":
             t = text_segments(p.text, p.pts[0], p.pts[1])
             if len(t):
