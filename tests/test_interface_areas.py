@@ -301,3 +301,12 @@ def test_wait_locator_reads_a_point_and_menu_items_can_be_symbols():
     lay = L.layout(View(elements=[menu], values={"m": 0.0}, enabled={}), 640, 480)
     assert lay.texts() == ["m [1]", "word"]                # the symbols are drawn
     assert any(p.kind == "lines" and p.role == "inverse" for p in lay.prims)
+
+
+def test_the_terminal_board_keeps_only_the_latest_state():
+    rt, _, _ = run('script s() { vbar("v", t, 0, 5000); plot("p", t, t); prompt("%g", t); '
+                   'if (t == 2999) stop; } play s();')
+    b = rt.ui.board
+    assert not b.history and b.values["v"] == [(2999, 2999.0)]
+    assert b.prompts == [(2999, "2999")] and len(b.plots["p"]) == 512
+    assert b.view().values["v"] == 2999.0

@@ -43,6 +43,7 @@ class AreaInputs:
     """Mixin of ``BlenderUI`` (see the module docstring)."""
 
     applies_picks = True      # a pick in the overlay selects (builtins/areas.py)
+    keeps_history = True      # the board's changes are kept with their cycles
 
     def _areas_init(self):
         self.points2 = {}         # 2-D locator name -> [(cycle, (u, v))]

@@ -251,6 +251,8 @@ class TerminalUI:
     - prompt: the line goes to standard error, once each time it changes.
     """
 
+    keeps_history = False     # cycles run once here (Blender's UI keeps histories)
+
     def __init__(self, rt):
         self.rt = rt
         self.sets = dict((getattr(rt, "options", None) or {}).get("set") or {})
@@ -258,7 +260,7 @@ class TerminalUI:
         self._consumed = set()
         self.waited = {}          # (cycle, name, how) -> answer of a wait
         self.answers = {}         # name -> value a wait answered (overrides --set)
-        self.board = Board()
+        self.board = Board(history=self.keeps_history)
 
     def number(self, control: Control) -> float:
         """Current value of a slider (unclamped) or a menu (an index)."""

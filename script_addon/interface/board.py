@@ -13,11 +13,13 @@ again after a seek. So every change is kept with the cycle that made it
 cycle. A host passes a *token* with each change that names one execution of
 one cycle; a change under a new token drops what earlier executions recorded
 at that cycle and later (they are being computed again). The terminal passes
-no token: its cycles run once.
+no token: its cycles run once, and its board keeps no history
+(``Board(history=False)``: only the latest state, so a long run stays cheap).
 """
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass, field
 
 AREAS = ("menu", "control", "prompt", "view")
@@ -61,20 +63,21 @@ class View:
         return self.values.get(name, default)
 
 
+def _cycle(entry):
+    return entry[0]
+
+
 def _at(history, cycle, default=None):
-    """Value of a ``[(cycle, value), ...]`` history at ``cycle``."""
-    value = default
-    for c, v in history:
-        if c > cycle:
-            break
-        value = v
-    return value
+    """Value of a ``[(cycle, value), ...]`` history (sorted by cycle) at ``cycle``."""
+    i = bisect.bisect_right(history, cycle, key=_cycle)
+    return history[i - 1][1] if i else default
 
 
 class Board:
     """Elements and their histories (see the module docstring)."""
 
-    def __init__(self):
+    def __init__(self, history=True):
+        self.history = history      # False: keep only the latest state (the terminal)
         self.elements = {}          # name -> Element (declaration order)
         self.values = {}            # name -> [(cycle, value)]
         self.plots = {}             # name -> [(cycle, x, y)]
@@ -109,9 +112,10 @@ class Board:
             self.elements[element.name] = element
         return self.elements[element.name]
 
-    @staticmethod
-    def _record(history, cycle, value):
-        if history and history[-1][0] == cycle:
+    def _record(self, history, cycle, value):
+        if not self.history:
+            history[:] = [(cycle, value)]
+        elif history and history[-1][0] == cycle:
             history[-1] = (cycle, value)
         elif not history or history[-1][1] != value:
             history.append((cycle, value))
@@ -127,6 +131,8 @@ class Board:
 
     def clear_plot(self, name, cycle):
         pts = self.plots.setdefault(name, [])
+        if not self.history:
+            pts.clear()
         pts.append((cycle, None, None))   # a clear mark: points before it are gone
 
     def set_stack(self, cycle, names):
