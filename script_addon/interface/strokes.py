@@ -10,6 +10,8 @@ upper case, other characters as a box).
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from .layout import TEXT
@@ -53,22 +55,26 @@ _FONT = {ch: _parse(spec) for ch, spec in _GLYPHS.items()}
 _BOXGLYPH = _parse(_BOX)
 
 
-def text_segments(text, x, y, size=TEXT):
-    """Segments of ``text`` drawn from ``(x, y)`` (baseline), ``size`` high-ish."""
+@functools.lru_cache(maxsize=2048)
+def _text_at_origin(text, size):
     s = size * 0.6 / 6.0 * 1.2           # glyph grid unit: 6 units ~ 0.72 size
     advance = 0.6 * size
     out = []
     for i, ch in enumerate(text.upper()):
         if ch == " ":
             continue
-        g = _FONT.get(ch, _BOXGLYPH)
-        seg = g * s
-        seg[:, 0] += x + i * advance
-        seg[:, 2] += x + i * advance
-        seg[:, 1] += y
-        seg[:, 3] += y
+        seg = _FONT.get(ch, _BOXGLYPH) * s
+        seg[:, 0] += i * advance
+        seg[:, 2] += i * advance
         out.append(seg)
-    return np.concatenate(out) if out else np.zeros((0, 4))
+    segs = np.concatenate(out) if out else np.zeros((0, 4))
+    segs.setflags(write=False)
+    return segs
+
+
+def text_segments(text, x, y, size=TEXT):
+    """Segments of ``text`` drawn from ``(x, y)`` (baseline), ``size`` high-ish."""
+    return _text_at_origin(text, float(size)) + np.array([x, y, x, y], dtype=float)
 
 
 def _outline(pts):
