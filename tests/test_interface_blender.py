@@ -291,3 +291,31 @@ def test_a_bake_past_an_unanswered_wait_fails_and_leaves_the_scene(pick):
     assert overlay.click(scene, W, H, *centre_of_item(ui, "objects", 0))
     assert bpy.ops.script_anim.bake(use_scene_range=False, frame_start=1,
                                     frame_end=10) == {"FINISHED"}
+
+
+AREAS = """
+selection("m", "a|b");
+script s() { dial("d", 0, 1); if (t == 3) disable_area("menu"); if (t == 6) enable_area("menu"); }
+play s();
+"""
+
+
+def test_areas_are_enabled_and_disabled_by_the_program_frame_by_frame(addon):
+    scene = bpy.context.scene
+    sess = S.run_text(new_text("areas.s", AREAS), scene)
+    ui = ui_state.ui_of_session(sess)
+
+    def picks():
+        return [h for h in layout(ui.shown_view(), W, H).hits if h.kind == "pick"]
+
+    scene.frame_set(3)                          # cycles 0..2: the menu is on
+    assert len(picks()) == 2
+    scene.frame_set(5)                          # cycle 3 disabled it
+    assert picks() == [] and not overlay.click(scene, W, H, 60, H - 50)
+    assert [h.kind for h in layout(ui.shown_view(), W, H).hits] == ["dial"]
+    scene.frame_set(8)                          # cycle 6 enabled it again
+    assert len(picks()) == 2
+    scene.frame_set(2)                          # scrubbing back: on
+    assert len(picks()) == 2
+    scene.frame_set(6)
+    assert picks() == []
