@@ -77,7 +77,7 @@ def test_a_wait_holds_the_program_until_a_pick_answers_it(pick):
     scene.frame_set(12)
     x, y = centre_of_item(ui, "objects", 2)
     assert overlay.click(scene, W, H, x, y)
-    assert pick.waiting is None and pick.key not in ui_waits._HELD
+    assert pick.waiting is None and pick not in ui_waits._HELD
     # the cycle ran again with the answer; its output before the wait is not repeated
     assert list(pick.log)[4:] == ["picked 2", "before t=4", "before t=5", "before t=6"]
     assert pick.rt.globals["k"] == 2.0

@@ -21,6 +21,7 @@ gets from ``--set`` and standard input:
 from __future__ import annotations
 
 import time
+import weakref
 
 import bpy
 
@@ -148,7 +149,8 @@ class AreaInputs:
 
 
 # ------------------------------------------------------------ the timeline
-_HELD = {}          # session key -> True if playback was stopped by a wait
+#: session -> True if a wait stopped playback (weak: a session run again is new)
+_HELD = weakref.WeakKeyDictionary()
 
 
 def _screen_playing():
@@ -166,8 +168,8 @@ def hold_now(sess):
     played) and go back to that frame if the timeline went past it."""
     if sess.waiting is None:
         return
-    _HELD.setdefault(sess.key, _screen_playing())
-    if _HELD[sess.key] and _screen_playing():
+    _HELD.setdefault(sess, _screen_playing())
+    if _HELD[sess] and _screen_playing():
         bpy.ops.screen.animation_cancel(restore_frame=False)
     scene = sess.scene
     frame = waiting_frame(sess)
@@ -178,7 +180,7 @@ def hold_now(sess):
 def hold_timeline(sess):
     """A session waits (seen by the frame handler): hold the timeline, from a
     timer (a frame handler must not change the frame)."""
-    if sess.waiting is None or sess.key in _HELD:
+    if sess.waiting is None or sess in _HELD:
         return
 
     def later():
@@ -189,14 +191,14 @@ def hold_timeline(sess):
         return None
 
     if bpy.app.background:        # nobody to answer, nothing plays: just remember it
-        _HELD.setdefault(sess.key, False)
+        _HELD.setdefault(sess, False)
     else:
         bpy.app.timers.register(later, first_interval=0.0)
 
 
 def resume_timeline(sess):
     """The wait was answered: play again if the wait stopped playback."""
-    was_playing = _HELD.pop(sess.key, False)
+    was_playing = _HELD.pop(sess, False)
     if not was_playing:
         return
 
