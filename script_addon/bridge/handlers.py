@@ -124,7 +124,12 @@ def reconcile_bindings():
             if sess.rt is not None:
                 sess.rt.roots.clear()
             S.SESSIONS.pop(key, None)
-    resume_bindings(trusted=True, missing_only=True)
+    try:                      # the user ran it from the UI: the UI's trust
+        from . import ui_state
+        trusted = bool(ui_state.preferences().trusted)
+    except Exception:  # noqa: BLE001 - settings not registered: trusted, as the UI
+        trusted = True
+    resume_bindings(trusted=trusted, missing_only=True)
 
 
 @persistent
