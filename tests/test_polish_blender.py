@@ -337,3 +337,30 @@ def test_ui_strings_go_through_the_translation_api(path):
                     texts = [v for v in kw.value.values if isinstance(v, ast.Constant)
                              and v.value.strip(" :,")]
                     assert not texts, f"{path}:{node.lineno}: words in an f-string label"
+
+
+STOPPABLE = """
+script go() { if (intr()) stop; }
+play go();
+"""
+
+
+def test_undo_of_stop_takes_the_request_back(addon):
+    text = new_text("stop.s", STOPPABLE)
+    S.run_text(text, bpy.context.scene)
+    bpy.context.scene.frame_set(5)
+    bpy.ops.ed.undo_push(message="frame 5")
+    with bpy.context.temp_override(**text_editor(text)):
+        assert bpy.ops.script_anim.stop("EXEC_DEFAULT", True) == {"FINISHED"}
+    bpy.context.scene.frame_set(8)
+    sess = S.SESSIONS["stop.s"]
+    assert sess.roots[0].dead and sess.rt.interrupted
+    bpy.ops.ed.undo()
+    sess = S.SESSIONS["stop.s"]
+    assert not sess.rt.interrupted
+    bpy.context.scene.frame_set(9)
+    assert not sess.roots[0].dead                      # the frames after it run again
+    bpy.ops.ed.redo()
+    sess = S.SESSIONS["stop.s"]
+    bpy.context.scene.frame_set(10)
+    assert sess.rt.interrupted and sess.roots[0].dead

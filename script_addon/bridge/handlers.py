@@ -124,12 +124,33 @@ def reconcile_bindings():
             if sess.rt is not None:
                 sess.rt.roots.clear()
             S.SESSIONS.pop(key, None)
+    for key, sess in list(S.SESSIONS.items()):
+        _reconcile_stop(sess)
     try:                      # the user ran it from the UI: the UI's trust
         from . import ui_state
         trusted = bool(ui_state.preferences().trusted)
     except Exception:  # noqa: BLE001 - settings not registered: trusted, as the UI
         trusted = True
     resume_bindings(trusted=trusted, missing_only=True)
+
+
+def _reconcile_stop(sess):
+    """The Stop request as the binding says: an undone Stop is taken back (the
+    frames after it are computed again), a redone one is made again."""
+    scene = sess.scene
+    data = scene.get(S.PROP_SESSIONS) if scene is not None else None
+    if sess.rt is None or not data or sess.key not in data:
+        return
+    stopped = dict(data[sess.key]).get("stopped")
+    if sess.rt.interrupted and stopped is None:
+        sess.rt.interrupted = False
+        sess.rt._interrupts = 0
+        sess.invalidate(sess.stop_cycle or 0)
+        sess.stop_cycle = None
+    elif not sess.rt.interrupted and stopped is not None:
+        sess.rt.interrupt()
+        sess.stop_cycle = int(stopped)
+        sess.invalidate(sess.stop_cycle)
 
 
 @persistent

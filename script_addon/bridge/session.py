@@ -94,6 +94,7 @@ class Session:
         self.world = None
         self._muted = False
         self.waiting = None           # the WaitForInput the program holds at, or None
+        self.stop_cycle = None        # the cycle of the Stop request (kept in the binding)
 
     # -------------------------------------------------------------- setup
     @property
@@ -162,6 +163,7 @@ class Session:
         self.error_reported = False
         self.paused = False
         self.waiting = None
+        self.stop_cycle = None
         self.frame0 = scene.frame_start if self._frame0 is None else int(self._frame0)
         self.done = self.high = 0
         self.checkpoints.clear()
@@ -315,9 +317,13 @@ class Session:
 
     # ------------------------------------------------------------- control
     def stop(self):
-        """The Stop button: interrupt() becomes true for the running plays."""
+        """The Stop button: interrupt() becomes true for the running plays (the
+        request is kept in the binding, so that undo can take it back)."""
         if self.rt is not None:
             self.rt.interrupt()
+            if self.stop_cycle is None:
+                self.stop_cycle = self.done
+                self._save_binding()
 
     def detach(self):
         """Unbind from the timeline, keep the objects as they are."""
@@ -355,6 +361,8 @@ class Session:
         data[self.key] = {"text": self.text_name, "path": self.path,
                           "frame0": self.frame0, "bound": int(self.bound),
                           "search_path": os.pathsep.join(self.options.get("path") or ())}
+        if self.stop_cycle is not None:
+            data[self.key]["stopped"] = self.stop_cycle
         scene[PROP_SESSIONS] = data
 
     def _forget_binding(self):
