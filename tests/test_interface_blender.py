@@ -319,3 +319,21 @@ def test_areas_are_enabled_and_disabled_by_the_program_frame_by_frame(addon):
     assert len(picks()) == 2
     scene.frame_set(6)
     assert picks() == []
+
+
+def test_a_wait_typed_in_the_console_is_a_clear_error(addon):
+    from test_console import type_line
+    window = bpy.context.window_manager.windows[0]
+    area = window.screen.areas[1]
+    area.type = "CONSOLE"
+    space = area.spaces.active
+    region = next(r for r in area.regions if r.type == "WINDOW")
+    ctx = {"window": window, "area": area, "region": region, "space_data": space}
+    with bpy.context.temp_override(**ctx):
+        assert bpy.ops.console.language(language="script") == {"FINISHED"}
+    type_line(ctx, 'selection("m", "a|b");')
+    out = type_line(ctx, 'wait_selection("m");')
+    assert out[1] == ("ERROR", "<console>:2:1: error: cannot wait for 'm' here: a wait "
+                               "must be in a script (it holds the timeline)")
+    out = type_line(ctx, 'print("%g\\n", selection("m", "a|b"));')
+    assert out[1:] == [("OUTPUT", "-1")]                 # the console goes on

@@ -18,7 +18,10 @@ class WaitForInput(ScriptRuntimeError):
     of the control ``name``. Not an error: the session holds, nothing is logged."""
 
     def __init__(self, name, how, cycle):
-        super().__init__(f"waiting for '{name}'")
+        # the message shows only where no session holds (the console's top
+        # level): there a wait cannot pause anything
+        super().__init__(f"cannot wait for '{name}' here: a wait must be in a script "
+                         "(it holds the timeline)")
         self.name = name
         self.how = how
         self.cycle = cycle
