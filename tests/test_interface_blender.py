@@ -337,3 +337,20 @@ def test_a_wait_typed_in_the_console_is_a_clear_error(addon):
                                "must be in a script (it holds the timeline)")
     out = type_line(ctx, 'print("%g\\n", selection("m", "a|b"));')
     assert out[1:] == [("OUTPUT", "-1")]                 # the console goes on
+
+
+def test_reset_controls_gives_dials_and_menus_their_defaults(pick):
+    scene = bpy.context.scene
+    sess = S.run_text(new_text("dials.s", DIALS), scene)
+    scene.frame_set(3)
+    ui_state.find_item(scene, "dials.s", "rot").value = 300
+    scene.frame_set(6)
+    ui = ui_state.ui_of_session(pick)
+    scene.frame_set(2)
+    assert ui.pick("objects", 1)           # (the overlay shows dials.s, run last)
+    assert ui_state.find_item(scene, "pick.s", "objects").value == 1.0
+    for program in ("dials.s", "pick.s"):
+        assert bpy.ops.script_anim.controls_reset(program=program) == {"FINISHED"}
+    assert ui_state.find_item(scene, "dials.s", "rot").value == 90.0
+    assert ui_state.find_item(scene, "pick.s", "objects").value == -1.0
+    assert sess.error is None

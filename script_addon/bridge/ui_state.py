@@ -195,7 +195,7 @@ def reset_items(scene, program=None):
         if program is None or item.program == program:
             if item.kind == "textfield":
                 item.text = item.default_text
-            elif item.kind in ("slider", "menu"):
+            elif item.kind in ("slider", "menu", "dial", "selection"):
                 item.value = item.default_value
 
 
