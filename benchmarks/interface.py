@@ -8,7 +8,7 @@
    hand-written baseline that only builds as many primitive tuples; also the
    share of a 60 fps frame (16.7 ms) it takes.
 2. The same screen as line segments for the ReGIS/VS100 devices
-   (``layout_segments``), per frame.
+   (``layout_lines``: segments and their colours), per frame.
 3. samples/interface.s written to a ReGIS file, with its areas and with the
    area built-ins taken out (the same motion and wireframes): the ratio is
    what drawing the areas costs a program's frames.
@@ -29,7 +29,7 @@ sys.path.insert(0, ROOT)
 from timing import best as _best  # noqa: E402  (benchmarks/timing.py)
 from script_addon.interface.board import Board, Element  # noqa: E402
 from script_addon.interface.layout import layout  # noqa: E402
-from script_addon.interface.strokes import layout_segments  # noqa: E402
+from script_addon.interface.strokes import layout_lines  # noqa: E402
 from script_addon.runtime.interp import Runtime  # noqa: E402
 
 N = 200
@@ -108,8 +108,8 @@ def main():
     print(f"1. layout of a busy screen ({n} primitives, {len(lay.hits)} click regions): "
           f"{t_layout * 1e3:.3f} ms, {t_layout / t_base:.1f}x a loop that only builds "
           f"{n} tuples, {t_layout / (1 / 60):.1%} of a 60 fps frame")
-    t_segs = _best(lambda: [layout_segments(lay) for _ in range(N)]) / N
-    segs = layout_segments(lay)
+    t_segs = _best(lambda: [layout_lines(lay) for _ in range(N)]) / N
+    segs, _ = layout_lines(lay)
     print(f"2. as device lines ({len(segs)} segments): {t_segs * 1e3:.3f} ms per frame")
     src = open(os.path.join(ROOT, "samples", "interface.s"), encoding="utf-8").read()
     t_areas = program_seconds(src)

@@ -20,6 +20,7 @@ from bpy.types import Operator
 from ..script_addon.bridge import session as S
 from ..script_addon.bridge import ui_state
 from ..script_addon.bridge.i18n import rpt
+from .reporting import attempt
 
 
 def _session(context, program):
@@ -79,7 +80,13 @@ class SCRIPT_ANIM_OT_selection_pick(Operator):
     def execute(self, context):
         sess = _session(context, self.program)
         ui = ui_state.ui_of_session(sess)
-        if ui is None or not ui.pick(self.control, self.index):
+        if ui is None:
+            picked = False
+        else:
+            ok, picked = attempt(self, ui.pick, self.control, self.index)
+            if not ok:
+                return {"CANCELLED"}
+        if not picked:
             self.report({"WARNING"}, rpt("No running program has a menu '%s'") % self.control)
             return {"CANCELLED"}
         ui_state.tag_redraw()

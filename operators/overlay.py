@@ -7,7 +7,8 @@
                                passes through to Blender (selection as usual).
 
 The key map item (3D View, left mouse press) is added on register and
-removed on unregister.
+removed on unregister. A failure is reported through
+``operators/reporting.py``.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from bpy.props import IntProperty
 from bpy.types import Operator
 
 from ..script_addon.bridge import overlay
+from .reporting import attempt
 
 _KEYMAPS = []
 
@@ -41,8 +43,11 @@ class SCRIPT_ANIM_OT_overlay_click(Operator):
             return {"PASS_THROUGH"}
         self.x, self.y = event.mouse_region_x, event.mouse_region_y
         inset = overlay.region_insets(context.area)
-        if not overlay.click(context.scene, region.width, region.height, self.x, self.y,
-                             inset):
+        ok, taken = attempt(self, overlay.click, context.scene, region.width, region.height,
+                            self.x, self.y, inset)
+        if not ok:
+            return {"CANCELLED"}
+        if not taken:
             return {"PASS_THROUGH"}
         return {"FINISHED"}
 

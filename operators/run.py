@@ -15,6 +15,9 @@ sessions in step with the scene after an undo).
 
 On a Script error the text cursor goes to the error's line and column, the
 message is reported and the panel shows it; nothing is raised into Blender.
+
+Thin: the work is the session's (``bridge/session.py``); failures are
+reported through ``operators/reporting.py``.
 """
 
 from __future__ import annotations
@@ -26,6 +29,7 @@ from bpy.types import Operator
 from ..script_addon.bridge import session as S
 from ..script_addon.bridge.i18n import rpt
 from ..script_addon.bridge import ui_state
+from .reporting import attempt
 
 
 def text_of(context, name=""):
@@ -89,10 +93,9 @@ class SCRIPT_ANIM_OT_run_text(Operator):
             self.report({"ERROR"}, rpt("No text to run: open a Script program in the Text Editor"))
             return {"CANCELLED"}
         scene = context.scene
-        try:
-            sess = S.run_text(text, scene, **ui_state.run_settings(scene, context))
-        except Exception as e:  # noqa: BLE001 - never raise into Blender
-            self.report({"ERROR"}, rpt("Script: internal error: %s: %s") % (type(e).__name__, e))
+        ok, sess = attempt(self, lambda: S.run_text(text, scene,
+                                                    **ui_state.run_settings(scene, context)))
+        if not ok:
             return {"CANCELLED"}
         ui_state.tag_redraw()
         if sess.error is not None:
@@ -158,10 +161,8 @@ class SCRIPT_ANIM_OT_reset(Operator):
         if sess is None:
             self.report({"WARNING"}, rpt("This text has not been run"))
             return {"CANCELLED"}
-        try:
-            sess.reset()
-        except Exception as e:  # noqa: BLE001
-            self.report({"ERROR"}, rpt("Script: internal error: %s: %s") % (type(e).__name__, e))
+        ok, _ = attempt(self, sess.reset)
+        if not ok:
             return {"CANCELLED"}
         ui_state.tag_redraw()
         return {"FINISHED"}

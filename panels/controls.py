@@ -21,6 +21,7 @@ from bpy.types import Panel
 from ..script_addon.bridge import session as S
 from ..script_addon.bridge import ui_state
 from ..script_addon.bridge.i18n import iface as _t
+from ..script_addon.builtins.ui import inclusive_menu
 
 CATEGORY = "Script"
 
@@ -122,7 +123,6 @@ def draw_controls(layout, context):
 
 def _draw_selection(col, sess, control, item):
     """A selection menu as a row of toggle buttons (pressed: selected)."""
-    from ..script_addon.builtins.ui import inclusive_menu
     value = int(item.value)
     row = col.row(align=True)
     row.label(text=control.name)

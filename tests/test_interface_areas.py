@@ -9,11 +9,13 @@ import math
 
 import pytest
 
+import regis_reader as rr
 from script_addon.builtins.registry import BUILTINS
+from script_addon.devices.regis_palette import WHITE
 from script_addon.errors import ScriptError
 from script_addon.interface import layout as L
 from script_addon.interface.board import Board, Element, View
-from script_addon.interface.strokes import layout_segments, text_segments
+from script_addon.interface.strokes import layout_lines, layout_segments, text_segments
 from script_addon.runtime.interp import Runtime
 
 AREA_BUILTINS = ("selection", "selected", "push_selection", "pop_selection",
@@ -227,7 +229,7 @@ play ui();
 def test_the_areas_are_drawn_on_the_regis_and_vs100_devices(tmp_path):
     rgs = tmp_path / "ui.rgs"
     run(AREA_FRAME, options={"display": "regis", "output": str(rgs)})
-    frames = rgs.read_text().splitlines()
+    frames = rr.read_frames(rgs.read_text())
     assert len(frames) == 3
     plain = tmp_path / "plain.rgs"
     run(AREA_FRAME.replace('selection("objects", "ball|cube|arm");\npush_selection'
@@ -235,9 +237,10 @@ def test_the_areas_are_drawn_on_the_regis_and_vs100_devices(tmp_path):
         'dial("rot", 0, 360, 90); vbar("speed", t, 0, 10); plot("h", t, t * t);\n'
         '    prompt("frame %g", t);', ""),
         options={"display": "regis", "output": str(plain)})
-    assert all(f.count("V[") == 0 for f in plain.read_text().splitlines())
-    assert all(f.count("V[") > 100 for f in frames)      # menus, dial, bar, plot, text
-    assert frames[0] != frames[2]                         # the bar and prompt moved
+    assert all(not f.lines for f in rr.read_frames(plain.read_text()))
+    assert all(len(f.lines) > 100 for f in frames)      # menus, dial, bar, plot, text
+    assert all(set(f.colors) == {WHITE} for f in frames)  # areas are drawn in white
+    assert frames[0].lines != frames[2].lines            # the bar and prompt moved
     out = tmp_path / "vs"
     run(AREA_FRAME, options={"display": "vs100", "output": str(out) + "/"})
     xbm = sorted(out.iterdir())
@@ -310,3 +313,14 @@ def test_the_terminal_board_keeps_only_the_latest_state():
     assert not b.history and b.values["v"] == [(2999, 2999.0)]
     assert b.prompts == [(2999, "2999")] and len(b.plots["p"]) == 512
     assert b.view().values["v"] == 2999.0
+
+
+def test_device_lines_are_white_unless_an_area_has_a_colour():
+    lay = L.Layout(640, 480)
+    lay.add("frame", "fg", (10, 10, 50, 40))
+    lay.add("lines", "accent", (0, 0, 5, 5), color=(1.0, 0.0, 0.0))
+    lay.add("backdrop", "bg", (0, 0, 640, 480))
+    segs, colors = layout_lines(lay)
+    assert segs.shape == (5, 4) and colors.shape == (5, 3)
+    assert (segs == layout_segments(lay)).all()
+    assert colors[:4].tolist() == [[1.0, 1.0, 1.0]] * 4 and colors[4].tolist() == [1, 0, 0]

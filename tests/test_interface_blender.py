@@ -9,12 +9,15 @@ import io
 import bpy
 import pytest
 
+import regis_reader as rr
 from script_addon.bridge import overlay
 from script_addon.bridge import session as S
 from script_addon.bridge import ui_state
 from script_addon.interface.layout import layout
 from script_addon.runtime.interp import Runtime
 from test_panel_text import new_text
+
+pytestmark = pytest.mark.bpy
 
 W, H = 800, 600
 
@@ -240,15 +243,16 @@ def test_the_display_device_of_a_blender_session_shows_the_areas(addon, tmp_path
                       options={"display": "regis", "output": str(out)})
     bpy.context.scene.frame_set(4)
     sess.rt.display.close()
-    frames = out.read_text().splitlines()
+    stream = out.read_text()
+    frames = rr.read_frames(stream)
     assert len(frames) == 4
     terminal_out = tmp_path / "t.rgs"
     rt = Runtime(out=io.StringIO().write, err=io.StringIO().write,
                  options={"display": "regis", "output": str(terminal_out), "frames": 4})
     rt.run_source(FRAMES, "frames.s")
     rt.close()
-    assert frames == terminal_out.read_text().splitlines()     # the terminal's frames
-    assert all(f.count("V[") > 100 for f in frames)
+    assert stream == terminal_out.read_text()                  # the terminal's frames
+    assert all(len(f.lines) > 100 for f in frames)
 
 
 def test_the_overlay_keeps_off_the_toolbar_sidebar_and_header(addon):

@@ -18,6 +18,8 @@ from script_addon.bridge.progress import WindowProgress, progress
 from script_addon.runtime.progress import TerminalBar, bar_text
 from test_panel_text import Layout, new_text, text_editor
 
+pytestmark = pytest.mark.bpy
+
 PROGRAM = """
 ldobj("data/ball");
 script up() { setobj("ball", "pz", t); }

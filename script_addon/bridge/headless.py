@@ -39,6 +39,9 @@ which Blender does not evaluate); ``hidden`` lists the objects not rendered.
 
 Exit status as the terminal interpreter: 0 success, 1 Script error (or a
 failed render), 2 usage error.
+
+Owns the ``--render`` mode only. It reads the option values through
+:mod:`script_addon.options` and must not import ``cli`` (cli dispatches here).
 """
 
 from __future__ import annotations
@@ -48,11 +51,15 @@ import math
 import os
 
 import bpy
+import numpy as np
 from mathutils import Vector
 
+from .. import bridge
 from ..errors import ScriptError, UsageError
+from ..options import parse_frames, run_options
 from ..runtime.progress import TerminalBar
 from . import session as S
+from .handlers import on_frames_written
 from .mirror import PROP_NAME
 
 DEFAULT_ENGINE = "BLENDER_WORKBENCH"
@@ -62,7 +69,6 @@ CAMERA_NAME = "Script Render Camera"
 
 def frame_range(args, scene):
     """(A, B) from ``--frames``; raises UsageError."""
-    from ..cli import parse_frames
     first, last = parse_frames(args.frames)
     if first is None and last is None:
         return scene.frame_start, scene.frame_end
@@ -123,7 +129,6 @@ def scene_bounds(sess, a, b):
     lo = [math.inf] * 3
     hi = [-math.inf] * 3
     world = sess.world
-    import numpy as np
     for f in range(a, b + 1):
         if not sess.seek(f, sync=False):
             return None
@@ -185,11 +190,21 @@ def _save_program_text(sess, scene):
     scene[S.PROP_SESSIONS] = data
 
 
-def render_main(args, stdout, stderr):
-    """The ``--render`` mode of the terminal interpreter; returns the exit status."""
-    from .. import bridge
-    from ..cli import parse_sets
+def _script_error(sess, stderr, report):
+    """Print the session's Script error; with a ``report`` dict (a farm
+    chunk, script_addon/farm/worker.py) also record its text and the frame
+    whose cycle raised it (None: the program's top level). Returns 1."""
+    stderr.write(sess.error.format() + "\n")
+    if report is not None:
+        report.update(error=sess.error.format(), frame=sess.error_frame)
+    return 1
 
+
+def render_main(args, stdout, stderr, report=None):
+    """The ``--render`` mode of the terminal interpreter; returns the exit
+    status. A farm chunk passes ``report`` (see :func:`_script_error`) and
+    sets ``args.span_end``, the last frame of the whole farm range, so that
+    every chunk frames the same camera as one process would."""
     if len(args.files) != 1 or args.files[0] == "-":
         raise UsageError("--render takes exactly one program file")
     path = os.path.abspath(args.files[0])
@@ -205,38 +220,31 @@ def render_main(args, stdout, stderr):
     setup_scene(scene, engine)
     a, b = frame_range(args, scene)
     os.makedirs(out_dir, exist_ok=True)
-    options = {
-        "display": args.display or os.environ.get("SCRIPT_DISPLAY") or "none",
-        "output": args.output,
-        "set": parse_sets(args.set),
-        "path": list(args.path),
-        "builtins": list(args.builtins),
-        "budget_hint": "raise it with --budget",   # a command line, not the panel
-    }
+    options = {**run_options(args), "builtins": list(args.builtins)}
     bridge.register()
     try:
         sess = S.run_file(path, scene, trusted=not args.untrusted, options=options,
                           budget=args.budget)
         if sess.error is not None:
-            stderr.write(sess.error.format() + "\n")
-            return 1
+            return _script_error(sess, stderr, report)
         if scene.camera is None:
-            span = (scene.frame_start, max(scene.frame_end, b))
+            span = (scene.frame_start,
+                    max(scene.frame_end, b, getattr(args, "span_end", None) or b))
             bounds = scene_bounds(sess, *span)
             if sess.error is not None:
-                stderr.write(sess.error.format() + "\n")
-                return 1
+                return _script_error(sess, stderr, report)
             framing_camera(scene, bounds)
         frames = record_motion(sess, scene, a, b)
         if frames is None:
-            stderr.write(sess.error.format() + "\n")
-            return 1
+            return _script_error(sess, stderr, report)
         if sess.waiting is not None:      # nobody can answer a wait here
             w = sess.waiting
             w.message = (f"the program waits for '{w.name}' at frame {sess.frame0 + w.cycle}, "
                          "which a render cannot answer (sample the control instead: "
                          "its value comes from --set)")
             stderr.write(w.format() + "\n")
+            if report is not None:
+                report.update(error=w.format(), frame=sess.frame0 + w.cycle)
             return 1
         motion = {"format": "script-motion", "version": 1, "program": path,
                   "fps": scene.render.fps, "frame_start": a, "frame_end": b,
@@ -249,25 +257,22 @@ def render_main(args, stdout, stderr):
         bar = TerminalBar("script: rendering", b - a + 1, stderr)
         done = []
 
-        def rendered(*_args):
+        def rendered():
             done.append(1)
             bar.step(len(done))
 
-        bpy.app.handlers.render_write.append(rendered)
         try:
-            bpy.ops.render.render(animation=True)
+            with on_frames_written(rendered):
+                bpy.ops.render.render(animation=True)
         except RuntimeError as e:
             bar.end()
             stderr.write(f"script: render failed: {e}\n")
             return 1
         finally:
             bar.end()
-            if rendered in bpy.app.handlers.render_write:
-                bpy.app.handlers.render_write.remove(rendered)
             scene.frame_start, scene.frame_end = saved_range
         if sess.error is not None:
-            stderr.write(sess.error.format() + "\n")
-            return 1
+            return _script_error(sess, stderr, report)
         stdout.write(f"script: rendered frames {a}..{b} of {os.path.basename(path)} "
                      f"to {out_dir}\n")
         if args.blend:
@@ -278,6 +283,8 @@ def render_main(args, stdout, stderr):
         return 0
     except ScriptError as e:
         stderr.write(e.format() + "\n")
+        if report is not None:
+            report.update(error=e.format(), frame=None)
         return 1
     finally:
         bridge.unregister()

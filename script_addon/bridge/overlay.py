@@ -23,6 +23,7 @@ import bpy
 
 from ..interface.layout import hit_test, layout
 from . import session as S
+from .ui_state import tag_redraw
 
 COLORS = {
     "fg": (0.92, 0.92, 0.92, 1.0),
@@ -171,7 +172,6 @@ def click(scene, width, height, x, y, inset=(0, 0, 0, 0)):
             item.value = float(value)       # its update records the change
         else:
             ui.changed(name, float(value))
-    from .ui_state import tag_redraw
     tag_redraw()
     return True
 
@@ -183,7 +183,6 @@ def _blink_redraws():
     end = time.monotonic() + 0.7
 
     def tick():
-        from .ui_state import tag_redraw
         tag_redraw(("VIEW_3D",))
         if time.monotonic() < end:
             return 0.05

@@ -78,6 +78,7 @@ class Session:
         self.log = collections.deque(maxlen=LOG_LINES)
         self._partial = ""
         self.error = None
+        self.error_frame = None
         self.error_reported = False
         self.paused = False
         self._frame0 = frame0         # fixed frame of cycle 0 (a resumed binding)
@@ -160,6 +161,7 @@ class Session:
             self.mirror.begin()
         self.rt = self._make_runtime()
         self.error = None
+        self.error_frame = None
         self.error_reported = False
         self.paused = False
         self.waiting = None
@@ -198,8 +200,9 @@ class Session:
         for p in self.options.get("builtins") or ():   # --builtins FILE.py
             self.rt.load_builtins_file(p)
 
-    def _fail(self, e):
+    def _fail(self, e, frame=None):
         self.error = e
+        self.error_frame = frame   # the frame whose cycle raised it; None: top level
         self.paused = True
         if not self.error_reported:
             self.error_reported = True
@@ -243,7 +246,7 @@ class Session:
             restored = True
             ok = self._hold(w)
         except ScriptError as e:
-            self._fail(e)
+            self._fail(e, self.frame0 + self.done)
             ok = False
         finally:
             self._muted = False
@@ -293,7 +296,7 @@ class Session:
         try:
             self.rt.call_guarded(self._cycles, wait.cycle)
         except ScriptError as e:
-            self._fail(e)
+            self._fail(e, self.frame0 + self.done)
             return False
         return True
 
@@ -305,7 +308,7 @@ class Session:
         except WaitForInput as w:
             self._hold(w)
         except ScriptError as e:
-            self._fail(e)
+            self._fail(e, self.frame0 + self.done)
         finally:
             self._muted = False
 
@@ -360,7 +363,9 @@ class Session:
         import os
         data[self.key] = {"text": self.text_name, "path": self.path,
                           "frame0": self.frame0, "bound": int(self.bound),
-                          "search_path": os.pathsep.join(self.options.get("path") or ())}
+                          "search_path": self.options.get("saved_search_path",
+                                                          os.pathsep.join(self.options.get("path")
+                                                                          or ()))}
         if self.stop_cycle is not None:
             data[self.key]["stopped"] = self.stop_cycle
         scene[PROP_SESSIONS] = data

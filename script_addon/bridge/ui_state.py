@@ -25,6 +25,10 @@ values that changed are taken over as changes at the current frame.
 This module also finds the add-on preferences (``operators/preferences.py``
 registers the class and tells this module its id) and turns preferences and
 scene settings into the keyword arguments of ``session.run_text``.
+
+Owns the control histories and the scene settings; the application
+handlers that call :func:`check_locators` and :func:`resync_controls` live
+in ``bridge/handlers.py`` (this module adds none).
 """
 
 from __future__ import annotations
@@ -34,15 +38,14 @@ import tempfile
 import types
 
 import bpy
-from bpy.app.handlers import persistent
 from bpy.props import (BoolProperty, CollectionProperty, EnumProperty, FloatProperty,
                        PointerProperty, StringProperty)
 from bpy.types import PropertyGroup
 
 from ..builtins import ui as pure_ui
 from ..errors import ScriptRuntimeError
-from . import add_handler, remove_handler, session as S
-from .ui_waits import AreaInputs, hold_timeline
+from . import session as S
+from .ui_waits import AreaInputs
 
 DISPLAYS = (
     ("DEFAULT", "Default", "The display device chosen in the add-on preferences"),
@@ -471,7 +474,11 @@ def run_settings(scene, context=None):
     kind = display_kind(scene, prefs)
     paths = [bpy.path.abspath(p.strip()) for p in (prefs.search_paths or "").split(os.pathsep)
              if p.strip()]
-    options = {"display": kind, "output": output_path(scene, kind), "path": paths}
+    # the default output (beside the .blend) is ours; a path stored in the
+    # scene is the file's, which an untrusted program may not write outside
+    # its folder (SPEC §11)
+    options = {"display": kind, "output": output_path(scene, kind), "path": paths,
+               "output_granted": not scene.script_anim.output}
     return {"trusted": bool(prefs.trusted), "budget": float(prefs.budget), "options": options}
 
 
@@ -501,61 +508,22 @@ def check_locators(scene=None):
     return moved
 
 
-@persistent
-def on_frame_change_post(scene, depsgraph=None):
-    try:
-        check_locators(scene)
-        for sess in S.sessions_of(scene):
-            if sess.waiting is not None:
-                hold_timeline(sess)
-        tag_redraw()
-    except Exception as e:  # noqa: BLE001 - never raise into Blender
-        print(f"Script: internal error in the panel update: {type(e).__name__}: {e}")
-
-
-def _animation_changed(depsgraph):
-    """Did an Action change (a Graph Editor edit of a track)?"""
-    return depsgraph is not None and any(isinstance(u.id, bpy.types.Action)
-                                         for u in depsgraph.updates)
-
-
-@persistent
-def on_depsgraph_update_post(scene, depsgraph=None):
-    try:
-        moved = check_locators(scene)
-        # a Graph Editor edit recomputes the program: its log and events redraw
-        if moved or (_animation_changed(depsgraph) and S.sessions_of(scene)):
-            tag_redraw()
-    except Exception as e:  # noqa: BLE001
-        print(f"Script: internal error while reading locators: {type(e).__name__}: {e}")
-
-
-@persistent
-def on_undo(*_args):
-    try:
-        for sess in list(S.SESSIONS.values()):
-            ui = ui_of_session(sess)
-            if ui is not None:
-                ui.resync()
-        tag_redraw()
-    except Exception as e:  # noqa: BLE001
-        print(f"Script: internal error while restoring controls: {type(e).__name__}: {e}")
+def resync_controls():
+    """After an undo or redo: every session's controls take the stored values
+    back (changed ones become changes at the current frame)."""
+    for sess in list(S.SESSIONS.values()):
+        ui = ui_of_session(sess)
+        if ui is not None:
+            ui.resync()
+    tag_redraw()
 
 
 def register():
     bpy.types.Scene.script_anim = PointerProperty(type=SCRIPT_ANIM_PG_settings)
     pure_ui.HOST = blender_ui
-    add_handler("frame_change_post", on_frame_change_post)
-    add_handler("depsgraph_update_post", on_depsgraph_update_post)
-    add_handler("undo_post", on_undo)
-    add_handler("redo_post", on_undo)
 
 
 def unregister():
-    remove_handler("redo_post", on_undo)
-    remove_handler("undo_post", on_undo)
-    remove_handler("depsgraph_update_post", on_depsgraph_update_post)
-    remove_handler("frame_change_post", on_frame_change_post)
     if pure_ui.HOST is blender_ui:
         pure_ui.HOST = None
     if hasattr(bpy.types.Scene, "script_anim"):

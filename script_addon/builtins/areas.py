@@ -25,7 +25,7 @@ import math
 
 from ..errors import ScriptRuntimeError
 from ..interface.board import AREAS, SYMBOLS
-from ..runtime.printf import format_c
+from .printf import format_c
 from .registry import builtin
 from .ui import (Control, apply_pick, board_at, clamp, declare, inclusive_menu, menu_index,
                  show, split_items, ui_of)

@@ -23,9 +23,9 @@ from ..devices import close_display, open_display
 from ..devices.base import DISPLAY_HEIGHT, DISPLAY_WIDTH
 from ..errors import ScriptRuntimeError
 from ..interface.layout import layout
-from ..interface.strokes import layout_segments
+from ..interface.strokes import layout_lines
 from ..view.pipeline import view_of
-from ..view.wireframe import wireframe_segments
+from ..view.wireframe import wireframe_colored
 from .registry import builtin
 
 G = "display"
@@ -79,12 +79,14 @@ def flushdisplay(rt):
 
 def _draw_areas(rt, dev):
     """Draw the program's screen areas (menus, dials, bars, plots, the prompt:
-    builtins/areas.py) over the frame, as the thesis's terminals showed them."""
+    builtins/areas.py) over the frame, as the thesis's terminals showed them:
+    in white, unless an area has a colour of its own."""
     ui = getattr(rt, "ui", None)
     board = getattr(ui, "board", None)
     if board:
         view = ui.board_view()
-        dev.lines(layout_segments(layout(view, DISPLAY_WIDTH, DISPLAY_HEIGHT)))
+        segs, colors = layout_lines(layout(view, DISPLAY_WIDTH, DISPLAY_HEIGHT))
+        dev.lines(segs, colors)
 
 
 @builtin("closedisplay", "", "Write any frame not yet flushed and close the "
@@ -117,6 +119,6 @@ def displayobj(rt, name):
     world = getattr(rt, "world", None)
     if world is None:
         raise ScriptRuntimeError(f"displayobj: no object named {name!r}")
-    segs = wireframe_segments(view_of(rt), world.geometry(name))
-    dev.lines(segs)
+    segs, colors = wireframe_colored(view_of(rt), world.geometry(name))
+    dev.lines(segs, colors)
     return 0.0

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 from ..errors import ScriptRuntimeError
 from ..interface.board import Board, Element
-from ..runtime.printf import format_c
+from .printf import format_c
 from .registry import builtin
 
 GROUP = "ui"

@@ -52,12 +52,15 @@ class Prim:
     """A drawing primitive: ``rect`` (filled) / ``frame`` / ``backdrop`` (a
     translucent ground, drawn by the overlay only) x0 y0 x1 y1;
     ``lines`` x0 y0 x1 y1 ...; ``poly`` (filled, convex) x y x y ...;
-    ``text`` x y (baseline start) with ``text``."""
+    ``text`` x y (baseline start) with ``text``. ``color``: an RGB triple
+    in 0..1 for the line devices, None for white (the terminals drew the
+    areas in white; the overlay colours them by ``role``)."""
 
     kind: str
     role: str
     pts: tuple
     text: str = ""
+    color: tuple | None = None
 
 
 @dataclass(frozen=True)
@@ -79,8 +82,9 @@ class Layout:
     areas: dict = field(default_factory=dict)   # area -> rect drawn
     hidden: list = field(default_factory=list)  # names that did not fit
 
-    def add(self, kind, role, pts, text=""):
-        self.prims.append(Prim(kind, role, tuple(float(p) for p in pts), text))
+    def add(self, kind, role, pts, text="", color=None):
+        self.prims.append(Prim(kind, role, tuple(float(p) for p in pts), text,
+                               None if color is None else tuple(float(c) for c in color)))
 
     def texts(self):
         return [p.text for p in self.prims if p.kind == "text"]

@@ -6,6 +6,9 @@ as their outline plus horizontal hatching (every ``HATCH`` units; a
 selected, inverted item as a double frame, so its text stays readable), and text in a small stroke font (capital
 letters, digits and common signs on a 4 x 6 grid; lower case is drawn as
 upper case, other characters as a box).
+
+:func:`layout_lines` gives each segment its colour as well, for
+``Device.lines(segs, colors)``: a primitive's ``color``, else white.
 """
 
 from __future__ import annotations
@@ -15,6 +18,8 @@ import functools
 import numpy as np
 
 from .layout import TEXT
+
+WHITE = (1.0, 1.0, 1.0)
 
 HATCH = 3.0
 
@@ -101,31 +106,46 @@ def _hatch_poly(pts, step=HATCH):
     return out
 
 
+def _prim_segments(p):
+    """The segments of one primitive (none for the overlay's backdrop)."""
+    if p.kind == "backdrop":              # the overlay's ground: not on a terminal
+        return None
+    if p.kind == "text":
+        t = text_segments(p.text, p.pts[0], p.pts[1])
+        return t if len(t) else None
+    if p.kind in ("frame", "rect"):
+        x0, y0, x1, y1 = p.pts
+        rect = (x0, y0, x1, y0, x1, y1, x0, y1)
+        lines = _outline(rect)
+        if p.kind == "rect" and p.role == "fg":      # inverted: a double frame
+            lines += _outline((x0 + 2, y0 + 2, x1 - 2, y0 + 2, x1 - 2, y1 - 2,
+                               x0 + 2, y1 - 2))
+        elif p.kind == "rect":
+            lines += _hatch_poly(rect)
+    elif p.kind == "poly":
+        lines = _outline(p.pts) + _hatch_poly(p.pts)
+    else:                                      # lines
+        q = p.pts
+        lines = [tuple(q[i:i + 4]) for i in range(0, len(q) - 3, 4)]
+    return np.array(lines, dtype=float) if lines else None
+
+
+def layout_lines(lay):
+    """``(segs, colors)``: the (m, 4) segments that draw ``lay`` on a line
+    device and their (m, 3) colours (a primitive's ``color``, else white)."""
+    segs, colors = [], []
+    for p in lay.prims:
+        s = _prim_segments(p)
+        if s is None:
+            continue
+        segs.append(s)
+        colors.append(np.broadcast_to(np.asarray(p.color or WHITE, dtype=float), (len(s), 3)))
+    if not segs:
+        return np.zeros((0, 4)), np.zeros((0, 3))
+    return np.concatenate(segs), np.concatenate(colors)
+
+
 def layout_segments(lay):
     """An (m, 4) array of the segments that draw ``lay`` on a line device."""
-    segs = []
-    for p in lay.prims:
-        if p.kind == "backdrop":              # the overlay's ground: not on a terminal
-            continue
-        if p.kind == "text":
-            t = text_segments(p.text, p.pts[0], p.pts[1])
-            if len(t):
-                segs.append(t)
-            continue
-        if p.kind in ("frame", "rect"):
-            x0, y0, x1, y1 = p.pts
-            rect = (x0, y0, x1, y0, x1, y1, x0, y1)
-            lines = _outline(rect)
-            if p.kind == "rect" and p.role == "fg":      # inverted: a double frame
-                lines += _outline((x0 + 2, y0 + 2, x1 - 2, y0 + 2, x1 - 2, y1 - 2,
-                                   x0 + 2, y1 - 2))
-            elif p.kind == "rect":
-                lines += _hatch_poly(rect)
-        elif p.kind == "poly":
-            lines = _outline(p.pts) + _hatch_poly(p.pts)
-        else:                                      # lines
-            q = p.pts
-            lines = [tuple(q[i:i + 4]) for i in range(0, len(q) - 3, 4)]
-        if lines:
-            segs.append(np.array(lines, dtype=float))
+    segs = [s for s in map(_prim_segments, lay.prims) if s is not None]
     return np.concatenate(segs) if segs else np.zeros((0, 4))

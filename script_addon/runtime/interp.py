@@ -5,6 +5,10 @@ that compiled code runs in (``G``), the compile-time symbols, the built-in
 table bound to this session, the event trees being played, the object world,
 the viewing state and the display device. The terminal interpreter, the
 interactive prompt and the Blender bridge each drive one.
+
+Owns a session's namespace, its compile/run/play and its errors' positions;
+it imports no ``bpy``. The spellings of generated names come from
+``lang/names.py``.
 """
 
 from __future__ import annotations
@@ -21,10 +25,13 @@ from pathlib import Path
 from .. import builtins as _builtins_pkg  # noqa: F401  (registers the built-ins)
 from ..builtins.registry import BUILTINS
 from ..errors import ScriptError, ScriptRuntimeError, ScriptTimeout, line_of
+from ..lang import names
 from ..lang.compiler import Compiler, stack_depth
 from ..lang.parser import parse
 from ..lang.symbols import CONSTANTS, DEFAULTS, Symbols
+from ..devices import output_root
 from . import events
+from .fileaccess import FileAccess
 from .userlib import USER_BUILTINS, load_user_builtins
 from .watchdog import Watchdog
 
@@ -114,6 +121,13 @@ class Runtime:
         self.display = None
         self.track_factory = None
         self._pending_input = []
+        self.files = FileAccess(self)
+        # the data finder: ``rt.find_data(name, ext)`` is the path of data file
+        # ``name``, under the file rules of .fileaccess (a host may wrap it,
+        # keeping its ``check_read``)
+        self.find_data = self.files
+        if self.options.get("output_granted"):
+            self.files.grant_write(output_root(self.options))
         self.G = {"__builtins__": {}}
         self._bind_helpers()
         for b in self.builtins:
@@ -128,7 +142,7 @@ class Runtime:
                  _S_kill=events.Instance.kill)
 
     def _bind(self, b):
-        self.G["b_" + b.name] = types.MethodType(b.fn, self) if b.rt else b.fn
+        self.G[names.builtin(b.name)] = types.MethodType(b.fn, self) if b.rt else b.fn
 
     def add_builtin(self, b):
         """Add a session-only built-in (user Python built-ins, the UI layer)."""
@@ -219,29 +233,11 @@ class Runtime:
                 dirs.append(Path(p))
         return dirs
 
-    def find_data(self, name, ext=""):
-        """Path of data file ``name`` (``ext`` added when it has no suffix)."""
-        candidates = [name]
-        if ext and not Path(name).suffix:
-            candidates = [name + ext, name]
-        for cand in candidates:
-            p = Path(cand)
-            if p.is_absolute():
-                if p.is_file():
-                    return p
-                continue
-            for d in self.search_dirs() + [Path.cwd()]:
-                q = d / p
-                if q.is_file():
-                    return q
-        where = ", ".join(str(d) for d in self.search_dirs()) or str(Path.cwd())
-        raise ScriptRuntimeError(f"data file '{candidates[0]}' not found (searched {where})")
-
     @property
     def globals(self):
         """Script globals by Script name."""
         G = self.G
-        return {n: G.get("v_" + n) for n in self.symbols.globals}
+        return {n: G.get(names.var(n)) for n in self.symbols.globals}
 
     # ------------------------------------------------------------- running
     def compile(self, text, filename="<input>", line_offset=0):
@@ -311,7 +307,6 @@ class Runtime:
         depth = stack_depth()
         # the limit is relative to where Script code starts, so it holds as set
         sys.setrecursionlimit(depth + self.recursion_limit + 200)
-        self._rec_base = depth
         try:
             return fn(*args)
         except _Play:
@@ -369,13 +364,6 @@ class Runtime:
             restore()
         return count
 
-    def cycle(self, root):
-        """One guarded activation cycle of ``root`` (Blender's frame handler)."""
-        def one():
-            self.watchdog.arm(self.budget)
-            events.activate(root)
-        self.call_guarded(one)
-
     def _install_signals(self):
         import threading
         if threading.current_thread() is not threading.main_thread() or \
@@ -424,10 +412,11 @@ class Runtime:
 
     def _context(self, frames):
         for frame, code, _ in reversed(frames):
-            if code.co_name.startswith("_S_act_"):
-                t = frame.f_locals.get("v_t")
+            script = names.script_of_activation(code.co_name)
+            if script is not None:
+                t = frame.f_locals.get(names.var("t"))
                 tt = f", t={t:g}" if isinstance(t, float) else ""
-                return f"in script {code.co_name[7:]}{tt}"
+                return f"in script {script}{tt}"
         return None
 
     def _locate(self, err, exc):

@@ -14,6 +14,9 @@ The methods named after the object built-ins (``ldobj``, ``delobj``, ...,
 ``getobj``) raise :class:`~script_addon.errors.ScriptRuntimeError` for a user
 mistake; data-file errors come from :mod:`script_addon.formats` with their
 own file position.
+
+Owns the pure world's nodes, names and transforms; it imports no ``bpy``
+and knows nothing of Blender objects (``bridge/mirror.py`` mirrors it).
 """
 
 from __future__ import annotations
@@ -24,7 +27,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..errors import ScriptRuntimeError
+from ..errors import AccessDenied, ScriptRuntimeError
 from ..formats import DEFAULT_COLOR, CompoundData, PrimData, read_obj, read_prm
 from .transforms import local_matrix, transform_points
 
@@ -71,10 +74,6 @@ class Node:
         self.color = tuple(float(v) for v in color)
         self.shape = shape
         self.source = source
-
-    @property
-    def is_joint(self) -> bool:
-        return self.kind == JOINT
 
     def walk(self):
         """This node and all its descendants, parents before children."""
@@ -327,6 +326,8 @@ class World:
         for e in exts:
             try:
                 path = finder(name, e)
+            except AccessDenied:
+                raise
             except ScriptRuntimeError:
                 continue
             if path and os.path.isfile(path):
