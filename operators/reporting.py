@@ -5,19 +5,21 @@ user's mistake, a :class:`~script_addon.errors.ScriptError` or an
 operator's own error type (a track command that cannot be done, a bake that
 cannot run), is reported with its own message (the ``FILE:LINE:COL: error:``
 form for a ScriptError); anything else is a bug of ours, reported as
-``<label>: internal error: <type>: <message>``; nothing is raised into
+``<label>: internal error: <type>: <message>`` (the format through
+Blender's translation of reports, ``bridge/i18n.py``); nothing is raised into
 Blender. Not a family (no classes, not in ``MODULES``); it must not touch
 ``bpy`` data itself.
 """
 
 from __future__ import annotations
 
+from ..script_addon.bridge.i18n import rpt
 from ..script_addon.errors import ScriptError
 
 
 def internal_error(op, exc) -> str:
     """The report of an unexpected exception in operator ``op``."""
-    return f"{op.bl_label}: internal error: {type(exc).__name__}: {exc}"
+    return rpt("%s: internal error: %s: %s") % (op.bl_label, type(exc).__name__, exc)
 
 
 def attempt(op, work, *args, user_errors=(), **kwargs):

@@ -18,6 +18,7 @@ import bpy
 from bpy.types import Panel
 
 from ..script_addon.bridge import session as S
+from ..script_addon.bridge.i18n import iface as _t
 from ..script_addon.runtime import events as _events
 
 LOG_LINES = 12
@@ -41,27 +42,36 @@ def session_of_text(text):
 def status_lines(sess, scene):
     """One or two lines on the state of the program of the panel's text."""
     if sess is None or sess.rt is None:
-        return ["Not running: press Run Script"]
+        return [_t("Not running: press Run Program")]
     frame = scene.frame_current
     live = sum(1 for r in sess.roots if not r.dead)
     lines = []
     if sess.error is not None:
-        lines.append("Stopped by an error")
+        lines.append(_t("Stopped by an error"))
     elif sess.roots:
-        lines.append(f"{live} of {len(sess.roots)} play(s) running, frame {frame} "
-                     f"(cycle {sess.cycles_for(frame)})")
+        lines.append(_t("%d of %d play(s) running, frame %d (cycle %d)")
+                     % (live, len(sess.roots), frame, sess.cycles_for(frame)))
     else:
-        lines.append("Ran; no play is bound to the timeline")
+        lines.append(_t("Ran; no play is bound to the timeline"))
     if sess.rt.interrupted:
-        lines.append("Stop requested: interrupt() is 1")
+        lines.append(_t("Stop requested: interrupt() is 1"))
     return lines
 
 
-def log_tail(sess, n=LOG_LINES):
-    """The last ``n`` lines of the program's output log (prints and errors)."""
+def log_tail(sess, n=LOG_LINES, without_error=False):
+    """The last ``n`` lines of the program's output log (prints and errors);
+    ``without_error``: leave out the lines of the error the panel shows in its
+    own box (an error appears once)."""
     if sess is None:
         return []
     log = list(sess.log)
+    if without_error and sess.error is not None:
+        err = sess.error.format().split("\n")
+        k = len(err)
+        for i in range(len(log) - k, -1, -1):
+            if log[i:i + k] == err:
+                del log[i:i + k]
+                break
     partial = getattr(sess, "_partial", "")
     if partial:
         log.append(partial)
@@ -133,7 +143,8 @@ class TEXT_PT_script_run(_ScriptTab, Panel):
         row = col.row(align=True)
         row.enabled = text is not None
         row.scale_y = 1.3
-        row.operator("script_anim.run_text", text="Run Script", icon="PLAY")
+        # not "Run Script": that is Blender's Text > Run Script, which runs Python
+        row.operator("script_anim.run_text", text="Run Program", icon="TIME")
 
         row = col.row(align=True)
         playing = bool(context.screen and context.screen.is_animation_playing)
@@ -164,7 +175,7 @@ class TEXT_PT_script_run(_ScriptTab, Panel):
             layout.label(text=line)
         if sess is not None and sess.error is not None:
             _lines_box(layout, sess.error.format().split("\n"), alert=True)
-        tail = log_tail(sess)
+        tail = log_tail(sess, without_error=True)
         if tail:
             row = layout.row()
             row.label(text="Output")

@@ -48,7 +48,8 @@ def run_options(args):
     """The ``Runtime`` options the terminal and ``--render`` share: the display
     device (``--display``, else ``$SCRIPT_DISPLAY``, else none), its
     ``--output`` (which the user names, so even an untrusted program may write
-    it), the ``--set`` control values and the ``--path`` folders."""
+    it), the ``--set`` control values and the ``--path`` folders; an exhausted
+    budget is raised with ``--budget`` (a command line, not the panel)."""
     return {
         "display": args.display or os.environ.get("SCRIPT_DISPLAY") or "none",
         "output": args.output,
@@ -56,4 +57,5 @@ def run_options(args):
         "mono": bool(getattr(args, "mono", False)),
         "set": parse_sets(args.set),
         "path": list(args.path),
+        "budget_hint": "raise it with --budget",
     }

@@ -43,7 +43,7 @@ import bpy
 #: Names of the bridge's family modules (``script_addon/bridge/NAME.py``),
 #: registered in this order by :func:`register`. Add one line per module.
 #: Application handlers are all in ``handlers`` (their order is written there).
-MODULES: tuple[str, ...] = ("handlers", "ui_state", "console", "cli_command")
+MODULES: tuple[str, ...] = ("handlers", "ui_state", "console", "cli_command", "overlay")
 
 
 def _load(names, package):

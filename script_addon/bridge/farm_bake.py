@@ -40,7 +40,9 @@ def bake_main(args, stdout, stderr):
     blend = os.path.abspath(args.blend)
     if args.chunk is not None and args.chunk < 1:
         raise UsageError(f"--chunk takes a number of frames >= 1, not {args.chunk}")
-    bpy.ops.wm.read_factory_settings(use_empty=True)
+    # the factory startup file, as --render: factory settings would reset the
+    # preferences, whose extension repositories hold this add-on
+    bpy.ops.wm.read_homefile(use_empty=True, use_factory_startup=True)
     scene = bpy.context.scene
     H.setup_scene(scene, args.engine or H.DEFAULT_ENGINE)
     a, b = H.frame_range(args, scene)

@@ -10,15 +10,22 @@ only dispatches. No other module adds an application handler
     seeks every session bound to the scene to the new frame before Blender
     evaluates it (so renders see the scripts' state).
 ``frame_change_post``
-    samples the locators (``bridge/ui_state``) and redraws the panels.
+    samples the locators (``bridge/ui_state``), holds the timeline of a
+    session that waits for the user (``bridge/ui_waits``) and redraws the
+    panels.
 ``depsgraph_update_post``
-    1. locators that moved are recorded as control changes;
+    1. locators that moved are recorded as control changes (and the panels
+       redraw, as they do when an Action changed: its program's log and
+       events are computed again);
     2. a Graph Editor edit (an update of an Action or a Scene, once no modal
        transform runs) is taken into the running tracks
        (``fcurve_tracks.refresh_session``).
 ``undo_post`` / ``redo_post``
     undo replaces Blender's data, so in this order:
-    1. every session finds its objects again (the mirror);
+    0. the sessions become those the scenes' bindings name (an undone Run is
+       forgotten, an undone Reset runs again, an undone Stop is taken back);
+    1. every session finds its objects again (the mirror) at the frame the
+       undo gave back;
     2. the controls take the stored values back (``ui_state``);
     3. the tracks read their F-curves again, and changed ones rewind the
        session (this seeks, so it comes after 1 and 2).
@@ -27,6 +34,9 @@ only dispatches. No other module adds an application handler
     in the new one, under the trust rules of SPEC §11: a program that runs
     because a file was opened is trusted only if Blender's Auto Run Python
     Scripts allows that file; a resumed binding keeps its ``frame0``.
+``render_write``
+    tells the listeners :func:`on_frames_written` adds (``--render``'s
+    progress bar, ``bridge/headless``) that a frame was written.
 
 All are ``@persistent`` and added once (:func:`register`), removed on
 unregister; none raises into Blender: each job of a handler runs on its own,
@@ -37,12 +47,14 @@ from __future__ import annotations
 
 import fnmatch
 import os
+from contextlib import contextmanager
 
 import bpy
 from bpy.app.handlers import persistent
 
 from ..runtime.fileaccess import inside
-from . import add_handler, fcurve_tracks as FT, remove_handler, session as S, ui_state
+from . import (add_handler, fcurve_tracks as FT, remove_handler, session as S, ui_state,
+               ui_waits)
 
 
 # --------------------------------------------------------------------------
@@ -64,6 +76,9 @@ def on_frame_change(scene, depsgraph=None):
 def on_frame_change_post(scene, depsgraph=None):
     try:
         ui_state.check_locators(scene)
+        for sess in S.sessions_of(scene):
+            if sess.waiting is not None:
+                ui_waits.hold_timeline(sess)
         ui_state.tag_redraw()
     except Exception as e:  # noqa: BLE001 - never raise into Blender
         print(f"Script: internal error in the panel update: {type(e).__name__}: {e}")
@@ -83,6 +98,12 @@ def _report_tracks(exc):
         print(f"Script: internal error while reading tracks: {text}")
 
 
+def _animation_changed(depsgraph):
+    """Did an Action change (a Graph Editor edit of a track)?"""
+    return depsgraph is not None and any(isinstance(u.id, bpy.types.Action)
+                                         for u in depsgraph.updates)
+
+
 def _touches_animation(depsgraph):
     for update in depsgraph.updates:
         if isinstance(update.id, (bpy.types.Action, bpy.types.Scene)):
@@ -93,7 +114,9 @@ def _touches_animation(depsgraph):
 @persistent
 def on_depsgraph_update(scene, depsgraph=None):
     try:
-        if ui_state.check_locators(scene):
+        moved = ui_state.check_locators(scene)
+        # a Graph Editor edit recomputes the program: its log and events redraw
+        if moved or (_animation_changed(depsgraph) and S.sessions_of(scene)):
             ui_state.tag_redraw()
     except Exception as e:  # noqa: BLE001 - never raise into Blender
         print(f"Script: internal error while reading locators: {type(e).__name__}: {e}")
@@ -112,11 +135,54 @@ def on_depsgraph_update(scene, depsgraph=None):
 # Undo and redo
 
 
+def reconcile_bindings():
+    """After an undo or redo, make the sessions those the scenes' bindings say:
+    a session whose binding the undo took away (the undo of its Run) is
+    forgotten, its objects are Blender's undo's business; a binding with no
+    session (the undo of a Reset) runs again."""
+    for key, sess in list(S.SESSIONS.items()):
+        scene = sess.scene
+        data = scene.get(S.PROP_SESSIONS) if scene is not None else None
+        if sess.checkpoints and (not data or key not in data):
+            if sess.rt is not None:
+                sess.rt.roots.clear()
+            S.SESSIONS.pop(key, None)
+    for key, sess in list(S.SESSIONS.items()):
+        _reconcile_stop(sess)
+    try:                      # the user ran it from the UI: the UI's trust
+        trusted = bool(ui_state.preferences().trusted)
+    except Exception:  # noqa: BLE001 - settings not registered: trusted, as the UI
+        trusted = True
+    resume_bindings(trusted=trusted, missing_only=True)
+
+
+def _reconcile_stop(sess):
+    """The Stop request as the binding says: an undone Stop is taken back (the
+    frames after it are computed again), a redone one is made again."""
+    scene = sess.scene
+    data = scene.get(S.PROP_SESSIONS) if scene is not None else None
+    if sess.rt is None or not data or sess.key not in data:
+        return
+    stopped = dict(data[sess.key]).get("stopped")
+    if sess.rt.interrupted and stopped is None:
+        sess.rt.interrupted = False
+        sess.rt._interrupts = 0
+        sess.invalidate(sess.stop_cycle or 0)
+        sess.stop_cycle = None
+    elif not sess.rt.interrupted and stopped is not None:
+        sess.rt.interrupt()
+        sess.stop_cycle = int(stopped)
+        sess.invalidate(sess.stop_cycle)
+
+
 def _refresh_objects():
     for sess in list(S.SESSIONS.values()):
         try:
             if sess.mirror is not None and sess.world is not None:
                 sess.mirror.refresh()
+                scene = sess.scene
+                if scene is not None:         # the frame the undo gave back
+                    sess.seek(scene.frame_current, sync=False)
                 sess.mirror.sync(sess.world, full=True)
                 sess.mirror.prune()
         except Exception as e:  # noqa: BLE001 - never raise into Blender
@@ -125,7 +191,12 @@ def _refresh_objects():
 
 @persistent
 def on_undo(*_args):
-    """Undo and redo: objects, then controls, then tracks (see the module docstring)."""
+    """Undo and redo: bindings, objects, then controls, then tracks (see the
+    module docstring)."""
+    try:
+        reconcile_bindings()
+    except Exception as e:  # noqa: BLE001 - never raise into Blender
+        print(f"Script: cannot restore the programs after undo: {type(e).__name__}: {e}")
     _refresh_objects()
     try:
         ui_state.resync_controls()
@@ -188,8 +259,9 @@ def _run_settings(scene, info, trusted=True):
     return kw
 
 
-def resume_bindings(trusted=None):
-    """Re-run the programs saved in the open file's scenes."""
+def resume_bindings(trusted=None, missing_only=False):
+    """Re-run the programs saved in the open file's scenes (``missing_only``:
+    only those no session runs, after an undo)."""
     if trusted is None:
         trusted = autoexec_allowed(bpy.data.filepath)
     resumed = []
@@ -198,6 +270,8 @@ def resume_bindings(trusted=None):
         if not data:
             continue
         for key, info in dict(data).items():
+            if missing_only and key in S.SESSIONS:
+                continue
             info = dict(info)
             text = bpy.data.texts.get(info.get("text", "")) if info.get("text") else None
             frame0 = info.get("frame0")
@@ -229,6 +303,34 @@ def on_load_post(*_args):
 
 
 # --------------------------------------------------------------------------
+# Rendering
+
+_render_listeners = []
+
+
+@persistent
+def on_render_write(*_args):
+    for listener in list(_render_listeners):
+        try:
+            listener()
+        except Exception as e:  # noqa: BLE001 - never raise into Blender
+            print(f"Script: internal error after a frame was written: "
+                  f"{type(e).__name__}: {e}")
+
+
+@contextmanager
+def on_frames_written(listener):
+    """Within the block, ``listener()`` is called after each rendered frame
+    is written (the handler itself is registered with the others)."""
+    _render_listeners.append(listener)
+    try:
+        yield
+    finally:
+        if listener in _render_listeners:
+            _render_listeners.remove(listener)
+
+
+# --------------------------------------------------------------------------
 # Registration: (kind, handler) in the order they are added
 
 HANDLERS = (
@@ -238,6 +340,7 @@ HANDLERS = (
     ("load_post", on_load_post),
     ("undo_post", on_undo),
     ("redo_post", on_undo),
+    ("render_write", on_render_write),
 )
 
 

@@ -57,7 +57,9 @@ from mathutils import Vector
 from .. import bridge
 from ..errors import ScriptError, UsageError
 from ..options import parse_frames, run_options
+from ..runtime.progress import TerminalBar
 from . import session as S
+from .handlers import on_frames_written
 from .mirror import PROP_NAME
 
 DEFAULT_ENGINE = "BLENDER_WORKBENCH"
@@ -211,7 +213,9 @@ def render_main(args, stdout, stderr, report=None):
     out_dir = os.path.abspath(args.render)
     engine = args.engine or DEFAULT_ENGINE
 
-    bpy.ops.wm.read_factory_settings(use_empty=True)
+    # the factory startup file, not factory settings: those would reset the
+    # preferences, whose extension repositories hold this add-on
+    bpy.ops.wm.read_homefile(use_empty=True, use_factory_startup=True)
     scene = bpy.context.scene
     setup_scene(scene, engine)
     a, b = frame_range(args, scene)
@@ -233,6 +237,15 @@ def render_main(args, stdout, stderr, report=None):
         frames = record_motion(sess, scene, a, b)
         if frames is None:
             return _script_error(sess, stderr, report)
+        if sess.waiting is not None:      # nobody can answer a wait here
+            w = sess.waiting
+            w.message = (f"the program waits for '{w.name}' at frame {sess.frame0 + w.cycle}, "
+                         "which a render cannot answer (sample the control instead: "
+                         "its value comes from --set)")
+            stderr.write(w.format() + "\n")
+            if report is not None:
+                report.update(error=w.format(), frame=sess.frame0 + w.cycle)
+            return 1
         motion = {"format": "script-motion", "version": 1, "program": path,
                   "fps": scene.render.fps, "frame_start": a, "frame_end": b,
                   "frames": frames}
@@ -241,12 +254,22 @@ def render_main(args, stdout, stderr, report=None):
         saved_range = scene.frame_start, scene.frame_end
         scene.render.filepath = os.path.join(out_dir, "frame_####")
         scene.frame_start, scene.frame_end = a, b
+        bar = TerminalBar("script: rendering", b - a + 1, stderr)
+        done = []
+
+        def rendered():
+            done.append(1)
+            bar.step(len(done))
+
         try:
-            bpy.ops.render.render(animation=True)
+            with on_frames_written(rendered):
+                bpy.ops.render.render(animation=True)
         except RuntimeError as e:
+            bar.end()
             stderr.write(f"script: render failed: {e}\n")
             return 1
         finally:
+            bar.end()
             scene.frame_start, scene.frame_end = saved_range
         if sess.error is not None:
             return _script_error(sess, stderr, report)

@@ -32,6 +32,7 @@ import collections
 import bpy
 
 from ..errors import ScriptError, ScriptSyntaxError
+from ..interface.waiting import WaitForInput
 from ..runtime import events as _events
 from ..runtime.interp import Runtime
 from . import camera as _camera
@@ -41,6 +42,7 @@ from .mirror import BlenderWorld, Mirror
 CHECKPOINT_EVERY = 20          # cycles between checkpoints
 LOG_LINES = 2000
 PROP_SESSIONS = "script_sessions"
+BUDGET_HINT = "raise it in Edit > Preferences > Add-ons > Script > Time Budget"
 
 SESSIONS: dict = {}            # program key -> Session
 _WATCHDOG = []
@@ -70,6 +72,8 @@ class Session:
         self.options = dict(options or {})
         self.options.setdefault("display", "none")
         self.options["no_signals"] = True
+        # inside Blender the budget is a preference, not --budget
+        self.options.setdefault("budget_hint", BUDGET_HINT)
         self.budget = budget
         self.log = collections.deque(maxlen=LOG_LINES)
         self._partial = ""
@@ -90,6 +94,8 @@ class Session:
         self.mirror = None
         self.world = None
         self._muted = False
+        self.waiting = None           # the WaitForInput the program holds at, or None
+        self.stop_cycle = None        # the cycle of the Stop request (kept in the binding)
 
     # -------------------------------------------------------------- setup
     @property
@@ -158,6 +164,8 @@ class Session:
         self.error_frame = None
         self.error_reported = False
         self.paused = False
+        self.waiting = None
+        self.stop_cycle = None
         self.frame0 = scene.frame_start if self._frame0 is None else int(self._frame0)
         self.done = self.high = 0
         self.checkpoints.clear()
@@ -220,6 +228,8 @@ class Session:
             return False
         _fcurve_tracks.before_seek(self)   # take in Graph Editor edits first
         target = self.cycles_for(frame)
+        if self.waiting is not None:       # a wait holds the program at its cycle
+            target = min(target, self.waiting.cycle)
         restored = False
         if target < self.done:
             i = bisect.bisect_right(self._keys, target) - 1
@@ -232,6 +242,9 @@ class Session:
             if self.done < target:
                 restored = restored or not sync
                 self.rt.call_guarded(self._cycles, target)
+        except WaitForInput as w:
+            restored = True
+            ok = self._hold(w)
         except ScriptError as e:
             self._fail(e, self.frame0 + self.done)
             ok = False
@@ -269,11 +282,31 @@ class Session:
             if self.done % every == 0:
                 self._checkpoint()
 
+    def _hold(self, wait):
+        """A wait without an answer in cycle ``wait.cycle``: go back to the end
+        of the cycle before and hold there (:attr:`waiting`) until the UI
+        answers (script_addon/bridge/ui_waits.py); True unless that fails.
+        The output of the waiting cycle up to the wait is not printed again."""
+        self.waiting = wait
+        self.high = max(self.high, wait.cycle + 1)
+        i = bisect.bisect_right(self._keys, wait.cycle) - 1
+        k = self._keys[max(i, 0)]
+        self.rt.restore(self.checkpoints[k])
+        self.done = k
+        try:
+            self.rt.call_guarded(self._cycles, wait.cycle)
+        except ScriptError as e:
+            self._fail(e, self.frame0 + self.done)
+            return False
+        return True
+
     def replay(self, target, fresh=()):
         """Run forward to ``target`` cycles from the current state, printing
         again the output of the ``fresh`` roots; a Script error pauses."""
         try:
             self.rt.call_guarded(self._cycles, target, {id(r) for r in fresh})
+        except WaitForInput as w:
+            self._hold(w)
         except ScriptError as e:
             self._fail(e, self.frame0 + self.done)
         finally:
@@ -287,9 +320,13 @@ class Session:
 
     # ------------------------------------------------------------- control
     def stop(self):
-        """The Stop button: interrupt() becomes true for the running plays."""
+        """The Stop button: interrupt() becomes true for the running plays (the
+        request is kept in the binding, so that undo can take it back)."""
         if self.rt is not None:
             self.rt.interrupt()
+            if self.stop_cycle is None:
+                self.stop_cycle = self.done
+                self._save_binding()
 
     def detach(self):
         """Unbind from the timeline, keep the objects as they are."""
@@ -329,6 +366,8 @@ class Session:
                           "search_path": self.options.get("saved_search_path",
                                                           os.pathsep.join(self.options.get("path")
                                                                           or ()))}
+        if self.stop_cycle is not None:
+            data[self.key]["stopped"] = self.stop_cycle
         scene[PROP_SESSIONS] = data
 
     def _forget_binding(self):

@@ -90,6 +90,9 @@ def open_device(kind, output=None, write=None, check_write=None, mono=False) -> 
         if check_write is not None:
             check_write(output)
         try:
+            folder = os.path.dirname(str(output))
+            if folder:                       # missing folders are made, as for VS100
+                os.makedirs(folder, exist_ok=True)
             fh = open(output, "w", encoding="ascii", newline="\n")
         except OSError as exc:
             raise ScriptRuntimeError(
