@@ -86,6 +86,10 @@ def describe(value):
         return '"' + value.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
     if value is None:
         return "(unset)"
+    if isinstance(value, tuple):
+        return "vector (" + ", ".join(f"{c:g}" for c in value) + ")"
+    if isinstance(value, dict):
+        return f"array of {len(value)}"
     if isinstance(value, _events.Instance):
         return (f"event {value.script.name} stopped" if value.dead
                 else f"event {value.script.name} t={value.t:g}")

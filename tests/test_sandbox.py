@@ -216,8 +216,11 @@ def test_long_identifier_and_many_variables():
     ("x = é;", "unexpected character 'é'"),
     ("x = 1;\n\x1b[2J", "unexpected character '\\x1b'"),
     ("x = `ls`;", "unexpected character '`'"),
-    ("x = a.b;", "unexpected character '.'"),
-    ("x = a[0];", "unexpected character '['"),
+    ("x = a.b;", "a vector has the components x, y and z, not 'b'"),
+    ("vector v; x = v.__class__;", "a vector has the components x, y and z, not '__class__'"),
+    ("x = a[0];", "undeclared identifier 'a'"),
+    ('x = "abc"[0];', "'[]' needs an array, not a string"),
+    ("x = sin.x;", "'sin' is a built-in function; call it with ()"),
     ("import os;", "syntax error: unexpected 'os'"),
 ])
 def test_foreign_syntax_is_rejected(src, message):

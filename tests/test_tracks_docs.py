@@ -40,6 +40,6 @@ def test_worked_example_numbers():
 def test_every_track_and_collision_builtin_is_documented():
     text = DOC.read_text()
     names = [b.name for b in BUILTINS if b.group in ("tracks", "collision")]
-    assert len(names) == 14
+    assert len(names) == 18
     for name in names:
         assert f"`{name}(" in text, name

@@ -422,8 +422,9 @@ def test_builtins_are_registered_with_their_signatures():
     sigs = {b.name: b.sig for b in BUILTINS if b.group == "objects"}
     assert sigs == {"ldobj": "s", "delobj": "s", "aliasobj": "s s", "cpyobj": "s s",
                     "groupobj": "s s+", "attachobj": "s s", "detachobj": "s s",
-                    "setobj": "s s r*", "getobj": "s s"}
-    assert all(b.rt and b.returns == "r" for b in BUILTINS if b.group == "objects")
+                    "setobj": "s s r*", "getobj": "s s", "getobjv": "s s"}
+    assert all(b.rt and b.returns == ("v" if b.name == "getobjv" else "r")
+               for b in BUILTINS if b.group == "objects")
 
 
 # ------------------------------------------------------------ geometry

@@ -31,6 +31,8 @@ import json
 import bpy
 import numpy as np
 
+from ..tracks.derivatives import accmotion_derivative_array, linear_derivative_array, \
+    spline_derivative_array
 from ..tracks.interp import accmotion_value, linear_value, spline_value
 from ..tracks.track import fmt_num
 from ..tracks.trkfile import read_trk, save_trk
@@ -355,15 +357,34 @@ def _times(track, scene, extend=False):
 
 def derived_values(track, what, times, index=0):
     """Samples of a derived curve (``velocity``, ``acceleration`` per frame,
-    or the accmotion ``motion``) of value/group ``index``."""
+    or the accmotion ``motion``) of value/group ``index``: the exact
+    derivatives of the interpolant, the numbers ``dspline``/``ddspline``,
+    ``dlinear`` and ``daccmotion`` give (tracks/derivatives.py); beside a
+    manual key of a spline track (where the F-curve itself is the curve) a
+    central difference of the F-curve."""
     times = np.asarray(times, float)
     if what == "motion":
         return accmotion_array(track, times, index)
+    order = 1 if what == "velocity" else 2
+    if track.kind == FT.SPLINE:
+        out = spline_derivative_array(track, times, order)
+        mask = track.manual_mask(times)
+        if mask.any():
+            out[mask] = _differences(track, times[mask], index, order)
+        return out
+    if track.kind == FT.LINEAR:
+        if order == 2:        # piecewise linear: no acceleration between keys
+            return np.where(np.isnan(times), np.nan, 0.0)
+        return linear_derivative_array(track, times, index)
+    return accmotion_derivative_array(track, times, index, order)
+
+
+def _differences(track, times, index, order):
     eps = 1e-3
     f0 = sample(track, times, index)
     fp = sample(track, times + eps, index)
     fm = sample(track, times - eps, index)
-    if what == "velocity":
+    if order == 1:
         return (fp - fm) / (2 * eps)
     return (fp - 2 * f0 + fm) / (eps * eps)
 

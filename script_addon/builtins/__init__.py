@@ -10,8 +10,8 @@ import importlib
 
 from .registry import BUILTINS, Builtin, builtin  # noqa: F401
 
-GROUPS = ("io", "mathlib", "events", "tracks", "collision", "objects", "viewing",
-          "display", "ui")
+GROUPS = ("io", "mathlib", "vectors", "strings", "events", "tracks", "collision",
+          "objects", "viewing", "display", "ui")
 
 for _g in GROUPS:
     try:

@@ -20,6 +20,9 @@ from . import BUILTINS, GROUPS
 TITLES = {
     "io": "Input and output",
     "math": "Mathematics",
+    "vectors": "Vectors",
+    "arrays": "Arrays",
+    "strings": "Strings",
     "events": "Events",
     "tracks": "Tracks and interpolation",
     "collision": "Collision",
@@ -39,6 +42,7 @@ def grouped(registry=BUILTINS):
     """``[(group, [Builtin, ...]), ...]`` in the order of builtins/__init__.GROUPS."""
     order = {"mathlib": "math"}
     known = [order.get(g, g) for g in GROUPS]
+    known[known.index("vectors") + 1:known.index("vectors") + 1] = ["arrays"]
     groups = {}
     for b in registry:
         groups.setdefault(b.group, []).append(b)

@@ -5,6 +5,7 @@ display built-ins."""
 
 from __future__ import annotations
 
+from ..errors import ScriptRuntimeError
 from .registry import builtin
 
 GROUP = "objects"
@@ -68,3 +69,23 @@ def setobj(rt, name, param, *values):
          "pz rx ry rz sx sy sz visible.", GROUP)
 def getobj(rt, name, param):
     return float(rt.world.getobj(name, param))
+
+
+_TRIPLES = {"pxyz": "loc", "rxyz": "rot", "sxyz": "scale", "color": "color"}
+
+
+@builtin("getobjv", "s s", "A three-valued object parameter as a vector: pxyz rxyz "
+         "sxyz color, or wpxyz (the world position of the object's origin).", GROUP,
+         returns="v", reserved=False)
+def getobjv(rt, name, param):
+    world = rt.world
+    if param == "wpxyz":
+        m = world.world_matrix(name)
+        return (float(m[0][3]), float(m[1][3]), float(m[2][3]))
+    attr = _TRIPLES.get(param)
+    if attr is None:
+        raise ScriptRuntimeError(f"getobjv returns a vector: use pxyz, rxyz, sxyz, color "
+                                 f"or wpxyz, not '{param}'")
+    node = world.lookup(name)
+    a, b, c = getattr(node, attr)
+    return (float(a), float(b), float(c))

@@ -1,6 +1,8 @@
 """C ``printf`` formatting for Script's ``print`` built-in.
 
-Supported conversions: ``%d %i %u %f %F %e %E %g %G %s %c %x %X %o %%`` with
+Supported conversions: ``%d %i %u %f %F %e %E %g %G %s %c %x %X %o %%`` and
+``%v`` (a vector as ``(x, y, z)``, each component as ``%g`` would write it, with
+the flags, width and precision applied to each component) with
 the flags ``-+ #0``, width and precision (``*`` is not supported); C length
 modifiers (``l``, ``ll``, ``h``, ``L``...) are accepted and ignored, so ``%ld``
 and ``%lf`` work. Integer conversions truncate the number toward zero and follow
@@ -24,7 +26,7 @@ from functools import lru_cache
 from ..errors import ScriptRuntimeError
 
 _SPEC = re.compile(r"%([-+ #0]*)(\d+)?(?:\.(\d*))?(?:hh|h|ll|l|L|q|j|z|t)?"
-                   r"([diouxXeEfFgGcs%])")
+                   r"([diouxXeEfFgGcsv%])")
 MAX_FIELD = 100000      # largest width or precision (a bigger one is surely a mistake)
 
 
@@ -63,6 +65,8 @@ def _literal(text):
 def _num(value, conv):
     if isinstance(value, str):
         raise ScriptRuntimeError(f"print: %{conv} needs a number, not a string")
+    if isinstance(value, tuple):
+        raise ScriptRuntimeError(f"print: %{conv} needs a number, not a vector (use %v)")
     if not isinstance(value, float):
         raise ScriptRuntimeError(f"print: %{conv} needs a number")
     return value
@@ -97,6 +101,10 @@ def format_c(fmt: str, args) -> str:
                 out.append(_format_float(v, flags, width, None, "f"))
         elif conv in "eEfFgG":
             out.append(_format_float(_num(value, conv), flags, width, prec, conv))
+        elif conv == "v":
+            if not isinstance(value, tuple):
+                raise ScriptRuntimeError("print: %v needs a vector")
+            out.append(_format_vector(value, flags, width, prec))
         elif conv == "c":
             spec = "%" + flags + (width or "")
             if isinstance(value, str):
@@ -108,6 +116,8 @@ def format_c(fmt: str, args) -> str:
             spec = "%" + flags + (width or "") + ("." + prec if prec is not None else "")
             if isinstance(value, float):
                 value = "%g" % value
+            elif isinstance(value, tuple):
+                value = _format_vector(value, "", None, None)
             elif not isinstance(value, str):
                 value = str(value)
             out.append((spec + "s") % value)
@@ -155,3 +165,7 @@ def _format_float(v, flags, width, prec, conv):
         flags = flags.replace("0", "")    # C pads inf and nan with blanks
     spec = "%" + flags + (width or "") + ("." + prec if prec is not None else "")
     return (spec + conv) % v
+
+
+def _format_vector(v, flags, width, prec):
+    return "(" + ", ".join(_format_float(c, flags, width, prec, "g") for c in v) + ")"

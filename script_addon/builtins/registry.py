@@ -8,8 +8,17 @@ calls against the signature, the runtime binds the functions, and
 Signature language (space separated parameter kinds)::
 
     r  real          s  string        k  track (track or tkptr)
-    e  event         a  any value
+    e  event         v  vector        x  array (any element type, by reference)
+    a  any value
     X?  optional     X*  zero or more  X+  one or more (last parameter only)
+
+Where three ``r`` parameters follow one another (a point, a direction, a
+colour), a call may give one vector instead: the compiler passes its three
+components. Built-ins receive and return vectors as tuples of three floats.
+
+A built-in registered with ``reserved=False`` (the names added by SPEC
+§14-§17) can be hidden: a Script variable, parameter or procedure of that
+name is used instead of it in its scope.
 
 A built-in whose ``rt`` flag is true receives the running
 :class:`~script_addon.runtime.interp.Runtime` as its first argument; the
@@ -22,8 +31,9 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 
-KINDS = {"r": "real", "s": "string", "k": "track", "e": "event", "a": "any"}
-_PARAM = re.compile(r"^([rskea])([?*+]?)$")
+KINDS = {"r": "real", "s": "string", "k": "track", "e": "event", "v": "vector",
+         "x": "array", "a": "any"}
+_PARAM = re.compile(r"^([rskevxa])([?*+]?)$")
 
 
 @dataclass(frozen=True)
@@ -42,6 +52,7 @@ class Builtin:
     returns: str = "r"
     rt: bool = True
     params: tuple = field(default=(), compare=False)
+    reserved: bool = True       # False: Script names may hide it (SPEC §14)
 
     @property
     def min_args(self) -> int:
@@ -131,12 +142,12 @@ class Registry:
 BUILTINS = Registry()
 
 
-def builtin(name, sig, doc, group, returns="r", rt=True, registry=None):
+def builtin(name, sig, doc, group, returns="r", rt=True, registry=None, reserved=True):
     """Decorator: register ``fn`` as the Script built-in ``name``."""
 
     def deco(fn):
         (registry or BUILTINS).add(Builtin(name, sig, doc, fn, group, returns, rt,
-                                           parse_sig(sig)))
+                                           parse_sig(sig), reserved))
         return fn
 
     return deco
@@ -147,4 +158,4 @@ def alias(name, target, doc=None, registry=None):
     reg = registry or BUILTINS
     b = reg.get(target)
     reg.add(Builtin(name, b.sig, doc or f"Alias of `{target}`.", b.fn, b.group,
-                    b.returns, b.rt, b.params))
+                    b.returns, b.rt, b.params, b.reserved))

@@ -1,4 +1,5 @@
-"""Track built-ins (group "tracks"): tkload ... tkget, linear, mkspline, spline, accmotion.
+"""Track built-ins (group "tracks"): tkload ... tkget, linear, mkspline, spline, accmotion,
+and the derivatives dspline ddspline dlinear daccmotion (SPEC §14, not reserved).
 
 See docs/tracks.md. Every query on an empty track is an error naming the
 track; an unset ``tkptr`` arrives as ``None`` and gives "tkptr is not set".
@@ -9,6 +10,8 @@ from __future__ import annotations
 import os
 
 from ..errors import ScriptRuntimeError
+from ..tracks.derivatives import daccmotion_value, ddspline_value, dlinear_value, \
+    dspline_value
 from ..tracks.interp import accmotion_value, linear_value, mkspline as _mkspline, \
     spline_value
 from ..tracks.track import Track
@@ -124,3 +127,27 @@ def spline(rt, trk, t):
          "v0 a; i picks the i-th group of three values).", GROUP)
 def accmotion(rt, trk, t, i=0.0):
     return accmotion_value(as_track(trk), t, i)
+
+
+@builtin("dspline", "k r", "First derivative of spline(trk, t) with respect to t "
+         "(0 outside the key range).", GROUP, reserved=False)
+def dspline(rt, trk, t):
+    return dspline_value(as_track(trk), t)
+
+
+@builtin("ddspline", "k r", "Second derivative of spline(trk, t) with respect to t "
+         "(0 outside the key range).", GROUP, reserved=False)
+def ddspline(rt, trk, t):
+    return ddspline_value(as_track(trk), t)
+
+
+@builtin("dlinear", "k r r?", "Slope of linear(trk, t, i) at time t (0 outside the key "
+         "range).", GROUP, reserved=False)
+def dlinear(rt, trk, t, i=0.0):
+    return dlinear_value(as_track(trk), t, i)
+
+
+@builtin("daccmotion", "k r r?", "Velocity of accmotion(trk, t, i) at time t "
+         "(v0 + a*d of the mark it uses).", GROUP, reserved=False)
+def daccmotion(rt, trk, t, i=0.0):
+    return daccmotion_value(as_track(trk), t, i)

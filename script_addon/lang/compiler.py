@@ -26,7 +26,9 @@ from dataclasses import dataclass, field
 
 from ..errors import ScriptSyntaxError
 from . import nodes as N
-from .symbols import CONSTANTS, DEFAULTS, ProcSym, Symbols, value_type
+from .data import CHECKERS, DataCompiler
+from .symbols import CONSTANTS, ProcSym, Symbols, value_type
+from .types import TYPE_WORDS, is_array
 
 MAX_DEPTH = 300          # nesting of expressions and statements
 MAX_LOOPS = 20           # nested loops in one procedure (CPython's block limit)
@@ -38,8 +40,6 @@ ARITH = {"+": ast.Add, "-": ast.Sub, "*": ast.Mult, "/": ast.Div}
 RELOPS = {"<": ast.Lt, "<=": ast.LtE, ">": ast.Gt, ">=": ast.GtE,
           "==": ast.Eq, "!=": ast.NotEq}
 COMPOUND = {"+=": "+", "-=": "-", "*=": "*", "/=": "/", "%=": "%", "^=": "^"}
-TYPE_WORDS = {"real": "a number", "string": "a string", "track": "a track",
-              "event": "an event", "any": "a value"}
 
 
 @dataclass
@@ -61,6 +61,7 @@ class Unit:
     functions: list = field(default_factory=list)     # names defined here
     scripts: list = field(default_factory=list)       # ScriptLayout
     descriptions: dict = field(default_factory=dict)  # (line, col) -> "call to sqrt"
+    subscripts: dict = field(default_factory=dict)    # (line, col) -> (label, size, name)
 
 
 class _Scope:
@@ -100,7 +101,7 @@ def _bool_to_real(test):
     return ast.IfExp(test=test, body=_const(1.0), orelse=_const(0.0))
 
 
-class Compiler:
+class Compiler(DataCompiler):
     """Compiles units against a session's :class:`Symbols` and built-in table."""
 
     def __init__(self, symbols: Symbols, builtins):
@@ -195,7 +196,7 @@ class Compiler:
     def _check_new_name(self, n, name, what):
         if name in CONSTANTS:
             raise self.error(n, f"'{name}' is a constant and cannot be redefined")
-        if name in self.builtins:
+        if self.reserved(name):
             raise self.error(n, f"'{name}' is a built-in function and cannot be redefined")
         if what in ("function", "script"):
             if name in self.symbols.globals:
@@ -208,31 +209,37 @@ class Compiler:
     def _params(self, p):
         seen, out = set(), []
         for prm in p.params:
-            if prm.type == "track":
+            if prm.type == "track" and not prm.dims:
                 raise self.error(prm, f"parameter '{prm.name}' cannot be a track; "
                                       "use tkptr to pass a track")
             if prm.name in seen:
                 raise self.error(prm, f"parameter '{prm.name}' declared twice")
-            if prm.name in CONSTANTS or prm.name in self.builtins:
+            if prm.name in CONSTANTS or self.reserved(prm.name):
                 raise self.error(prm, f"'{prm.name}' cannot be used as a parameter name")
             seen.add(prm.name)
-            out.append((prm.type, prm.name))
+            out.append((self.declared_type(prm, prm.type, prm.dims, param=True), prm.name))
         return out
 
     def _top_decl(self, d):
         out = []
         for item in d.items:
             self._check_new_name(item, item.name, "variable")
+            t = self.declared_type(item, d.type, item.dims)
             old = self.symbols.globals.get(item.name)
-            if old is not None and old != d.type:
-                raise self.error(item, f"'{item.name}' redeclared as {d.type} "
-                                       f"(it is a {old})")
-            if d.type == "track" and item.init is not None:
+            if old is not None and old != t:
+                raise self.error(item, f"'{item.name}' redeclared as "
+                                       f"{t.spelled() if is_array(t) else t} "
+                                       f"(it is a "
+                                       f"{old.spelled() if is_array(old) else old})")
+            if t == "track" and item.init is not None:
                 raise self.error(item.init, "a track cannot have an initial value")
+            if is_array(t) and item.init is not None:
+                raise self.error(item.init, "an array cannot have an initial value "
+                                            "(assign its elements)")
             if old is None:
-                self.symbols.globals[item.name] = d.type
-                self.unit.new_globals[item.name] = d.type
-            self._visible[item.name] = d.type
+                self.symbols.globals[item.name] = t
+                self.unit.new_globals[item.name] = t
+            self._visible[item.name] = t
             if item.init is not None:
                 out.extend(self._assign_stmt(item, item.name, "=", item.init, self.top))
         return out
@@ -267,9 +274,13 @@ class Compiler:
                 if item.name in scope.locals:
                     raise self.error(item, f"'{item.name}' declared twice in {p.kind} "
                                            f"'{p.name}'")
-                if item.name in CONSTANTS or item.name in self.builtins:
+                if item.name in CONSTANTS or self.reserved(item.name):
                     raise self.error(item, f"'{item.name}' cannot be used as a variable name")
-                scope.locals[item.name] = d.type
+                t = self.declared_type(item, d.type, item.dims)
+                if is_array(t) and item.init is not None:
+                    raise self.error(item.init, "an array cannot have an initial value "
+                                                "(assign its elements)")
+                scope.locals[item.name] = t
         return scope
 
     def _procdef(self, p):
@@ -293,10 +304,11 @@ class Compiler:
         for d in p.locals:
             for item in d.items:
                 target = _name("v_" + item.name, ast.Store())
+                t = scope.locals[item.name]
                 if item.init is not None:
-                    value = self._coerce(item.init, d.type, scope, f"'{item.name}'")
+                    value = self._coerce(item.init, t, scope, f"'{item.name}'")
                 else:
-                    value = _const(DEFAULTS[d.type])
+                    value = self.default_value(t)
                 out.append(_loc(ast.Assign(targets=[target], value=value), item))
         return out
 
@@ -377,7 +389,11 @@ class Compiler:
         if t is N.ExprStmt:
             e = s.expr
             if type(e) is N.Assign:
+                if e.name is None:
+                    return self.assign_stmts(e, scope)
                 return self._assign_stmt(e, e.name, e.op, e.value, scope)
+            if type(e) is N.IncDec and e.name is None:
+                return [_loc(ast.Expr(value=self.incdec_expr(e, scope)[0]), e)]
             if type(e) is N.IncDec:
                 self._numeric_var(e, e.name, scope, e.op)
                 target = self._store_name(e, e.name, scope)
@@ -440,6 +456,8 @@ class Compiler:
                 value, vt = _const(0.0), "real"
             else:
                 value, vt = self._value(s.value, scope)
+                if is_array(vt):
+                    raise self.error(s.value, "a function cannot return an array")
             scope.returns.add(vt)
             return [_loc(ast.Return(value=value), s)]
         if t is N.Play:
@@ -456,6 +474,8 @@ class Compiler:
             self.unit.descriptions[(s.line, s.col)] = f"start {s.name}"
             if s.target is None:
                 return [_loc(ast.Expr(value=call), s)]
+            if type(s.target) is not N.Var:
+                return self.start_into(s, call, scope)
             vt = self._var_type(s.target, s.target.name, scope)
             if vt != "event":
                 raise self.error(s.target, f"'{s.target.name}' is not an event variable")
@@ -522,12 +542,8 @@ class Compiler:
         return [_loc(ast.Assign(targets=[target], value=value), n)]
 
     def _assigned_value(self, n, name, op, value_node, target_type, scope):
-        if op == "=":
-            return self._coerce(value_node, target_type, scope, f"'{name}'")
-        if target_type != "real":
-            raise self.error(n, f"'{op}' needs a number, but '{name}' is {TYPE_WORDS[value_type(target_type)]}")
-        right = self._numeric(value_node, scope, op)
-        return self._arith(COMPOUND[op], self._load_name(n, name, scope), right, n)
+        return self.new_value(n, op, lambda: self._load_name(n, name, scope), target_type,
+                              value_node, scope, f"'{name}'")
 
     def _target_type(self, n, name, scope, creating=False):
         if name in CONSTANTS:
@@ -539,7 +555,7 @@ class Compiler:
         elif name in self.symbols.procs:
             raise self.error(n, f"'{name}' is a {self.symbols.procs[name].kind}, "
                                 "not a variable")
-        elif name in self.builtins:
+        elif self.reserved(name):
             raise self.error(n, f"'{name}' is a built-in function, not a variable")
         elif scope.kind == "top" and creating:
             # hoc rule: assigning an undeclared name at top level makes a global real
@@ -551,6 +567,9 @@ class Compiler:
             raise self.error(n, f"undeclared identifier '{name}'")
         if t == "track":
             raise self.error(n, f"track '{name}' cannot be assigned; use the tk* built-ins")
+        if is_array(t):
+            raise self.error(n, f"'{name}' is an array: whole arrays cannot be assigned "
+                                "(assign its elements)")
         return t
 
     def _store_name(self, n, name, scope):
@@ -571,11 +590,13 @@ class Compiler:
         """Value of ``e`` for a slot of type ``want``; static check, else runtime check."""
         value, t = self._value(e, scope)
         want_v = value_type(want)
-        if t == want_v:
+        if is_array(want_v) or is_array(t):
+            if is_array(want_v) and want_v.accepts(t):
+                return value
+        elif t == want_v:
             return value
-        if t == "any":
-            return _call({"real": "_S_num", "string": "_S_str", "event": "_S_event",
-                          "track": "_S_track"}[want_v], [value], e)
+        elif t == "any":
+            return _call(CHECKERS[want_v], [value], e)
         raise self.error(e, f"{what} needs {TYPE_WORDS[want_v]}, not {TYPE_WORDS[t]}")
 
     # ------------------------------------------------------------ expressions
@@ -621,6 +642,8 @@ class Compiler:
         if t is N.BinOp:
             return self._binop(e, scope)
         if t is N.UnOp:
+            if e.op == "-" and self.static_type(e.operand, scope) == "vector":
+                return self.vector_neg(e, self._value(e.operand, scope)[0]), "vector"
             if e.op == "-":
                 operand = self._numeric(e.operand, scope, "-")
                 return _loc(ast.UnaryOp(op=ast.USub(), operand=operand), e), "real"
@@ -628,6 +651,14 @@ class Compiler:
                 e.operand, scope, "!"))), e), "real"
         if t is N.Call:
             return self._callexpr(e, scope)
+        if t is N.Index:
+            return self.index_expr(e, scope)
+        if t is N.Member:
+            return self.member_expr(e, scope)
+        if t is N.Assign and e.name is None:
+            return self.assign_expr(e, scope)
+        if t is N.IncDec and e.name is None:
+            return self.incdec_expr(e, scope)
         if t is N.Assign:
             target_type = self._target_type(e, e.name, scope, creating=(e.op == "="))
             value = self._assigned_value(e, e.name, e.op, e.value, target_type, scope)
@@ -696,6 +727,8 @@ class Compiler:
 
     def _binop(self, e, scope):
         op = e.op
+        if op in ARITH and self.vector_involved(e, scope):
+            return self.vector_binop(e, scope)
         if op in _LEFT_ARITH:
             left = e.left
             if left.__class__ is not N.BinOp or left.op not in _LEFT_ARITH:  # no chain
@@ -717,6 +750,8 @@ class Compiler:
         if op in ("==", "!="):
             left, lt = self._value(e.left, scope)
             right, rt = self._value(e.right, scope)
+            if is_array(lt) or is_array(rt):
+                raise self.error(e, "whole arrays cannot be compared (compare elements)")
             if lt != rt and "any" not in (lt, rt):
                 raise self.error(e, f"cannot compare {TYPE_WORDS[lt]} with {TYPE_WORDS[rt]}")
             if lt in ("event", "track") or rt in ("event", "track"):
@@ -782,23 +817,8 @@ class Compiler:
     def _callexpr(self, e, scope):
         name = e.name
         b = self.builtins.get(name)
-        if b is not None:
-            n = len(e.args)
-            if n < b.min_args or (b.max_args is not None and n > b.max_args):
-                raise self.error(e, f"built-in '{name}' takes {b.arity_text()} "
-                                    f"argument{'s' if b.arity_text() != '1' else ''}, not {n}")
-            args = []
-            for i, a in enumerate(e.args):
-                kind = b.kind_of_arg(i)
-                if kind == "a":
-                    args.append(self._value(a, scope)[0])
-                else:
-                    args.append(self._coerce(a, {"r": "real", "s": "string", "k": "track",
-                                                 "e": "event"}[kind], scope,
-                                             f"argument {i + 1} of '{name}'"))
-            self.unit.descriptions[(e.line, e.col)] = f"{name}()"
-            rtype = {"r": "real", "s": "string", "a": "any", "e": "event"}[b.returns]
-            return _call("b_" + name, args, e), rtype
+        if b is not None and not self.hides(name, scope):
+            return self.builtin_call(e, b, scope)
         proc = self.symbols.procs.get(name)
         if proc is None:
             if name in scope.locals or name in self._visible:

@@ -34,8 +34,12 @@ Var = _node("Var", "name")
 Call = _node("Call", "name", "args")
 BinOp = _node("BinOp", "op", "left", "right")
 UnOp = _node("UnOp", "op", "operand")
-Assign = _node("Assign", "name", "op", "value")        # op: "=", "+=", ...
-IncDec = _node("IncDec", "name", "op", "prefix")       # op: "++" / "--"
+Index = _node("Index", "base", "index")                # base[index]
+Member = _node("Member", "base", "comp")               # base.x: comp 0, 1 or 2
+# ``name`` is the variable's name when the target is a plain variable, else
+# None and ``target`` (an Index or Member node) says what is assigned
+Assign = _node("Assign", "name", "op", "value", "target")   # op: "=", "+=", ...
+IncDec = _node("IncDec", "name", "op", "prefix", "target")  # op: "++" / "--"
 
 # statements
 ExprStmt = _node("ExprStmt", "expr")
@@ -53,9 +57,9 @@ Stop = _node("Stop", "event")
 On = _node("On", "cond", "body")
 
 # declarations and definitions
-Declarator = _node("Declarator", "name", "init")
+Declarator = _node("Declarator", "name", "init", "dims")  # dims: [expr] of an array
 Decl = _node("Decl", "type", "items")                  # items: [Declarator]
-Param = _node("Param", "type", "name")
+Param = _node("Param", "type", "name", "dims")      # dims: [expr or None] of an array
 ProcDef = _node("ProcDef", "kind", "name", "params", "locals", "body")
 
-EXPRESSIONS = (Num, Str, Var, Call, BinOp, UnOp, Assign, IncDec)
+EXPRESSIONS = (Num, Str, Var, Call, BinOp, UnOp, Assign, IncDec, Index, Member)

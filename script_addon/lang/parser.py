@@ -51,9 +51,21 @@ class _Builder(Transformer):
         return c[0]
 
     def declarator(self, c):
-        name = c[0]
-        init = c[2] if len(c) > 2 else None
-        return N.Declarator(name.line, name.column, str(name), init)
+        name, dims = c[0], c[1]
+        init = c[3] if len(c) > 3 else None
+        return N.Declarator(name.line, name.column, str(name), init, dims)
+
+    def dims(self, c):
+        return [c[i] for i in range(1, len(c), 2)]
+
+    def pname(self, c):
+        return c
+
+    def pdims(self, c):
+        return list(c)
+
+    def pdim(self, c):
+        return c[1] if len(c) > 1 else None
 
     def decl(self, c):
         t = c[0]
@@ -61,7 +73,7 @@ class _Builder(Transformer):
 
     def param_group(self, c):
         t = c[0]
-        return [N.Param(n.line, n.column, str(t), str(n)) for n in c[1:]]
+        return [N.Param(n.line, n.column, str(t), str(n), dims) for n, dims in c[1:]]
 
     def params(self, c):
         return [p for group in c for p in group]
@@ -125,8 +137,7 @@ class _Builder(Transformer):
 
     def start_assign_stmt(self, c):
         target, _eq, kw, name, args = c
-        return N.Start(kw.line, kw.column, N.Var(target.line, target.column, str(target)),
-                       str(name), args, name.column)
+        return N.Start(kw.line, kw.column, target, str(name), args, name.column)
 
     def stop_stmt(self, c):
         return N.Stop(c[0].line, c[0].column, c[1] if len(c) > 1 else None)
@@ -136,8 +147,26 @@ class _Builder(Transformer):
 
     # -- expressions
     def assign(self, c):
-        name, op, value = c
-        return N.Assign(op.line, op.column, str(name), str(op), value)
+        target, op, value = c
+        self._lvalue(target, str(op))
+        name = target.name if type(target) is N.Var else None
+        return N.Assign(op.line, op.column, name, str(op), value, target)
+
+    def _lvalue(self, target, op):
+        if type(target) not in (N.Var, N.Index, N.Member):
+            raise self._err(f"'{op}' needs a variable, an array element or a vector "
+                            "component on its left", target.line, target.col)
+
+    def index(self, c):
+        base, bracket, index = c
+        return N.Index(bracket.line, bracket.column, base, index)
+
+    def member(self, c):
+        base, dot, comp = c
+        if str(comp) not in ("x", "y", "z"):
+            raise self._err(f"a vector has the components x, y and z, not '{comp}'",
+                            comp.line, comp.column)
+        return N.Member(dot.line, dot.column, base, "xyz".index(str(comp)))
 
     def binop(self, c):
         left, op, right = c
@@ -148,12 +177,16 @@ class _Builder(Transformer):
         return N.UnOp(op.line, op.column, str(op), operand)
 
     def preinc(self, c):
-        op, name = c
-        return N.IncDec(op.line, op.column, str(name), str(op), True)
+        op, target = c
+        self._lvalue(target, str(op))
+        name = target.name if type(target) is N.Var else None
+        return N.IncDec(op.line, op.column, name, str(op), True, target)
 
     def postinc(self, c):
-        name, op = c
-        return N.IncDec(op.line, op.column, str(name), str(op), False)
+        target, op = c
+        self._lvalue(target, str(op))
+        name = target.name if type(target) is N.Var else None
+        return N.IncDec(op.line, op.column, name, str(op), False, target)
 
     def number(self, c):
         tok = c[0]
@@ -234,7 +267,7 @@ class Tok:
 
 _OPERATORS = ["||", "&&", "==", "!=", ">=", "<=", "++", "--", "+=", "-=", "*=", "/=",
               "%=", "^=", ">", "<", "+", "-", "*", "/", "%", "^", "!", "=", ",", ";",
-              "(", ")", "{", "}"]
+              "(", ")", "{", "}", "[", "]", "."]
 _TOKEN_RE = re.compile(r"""
     (?P<ws>[ \t\f\r]+)
   | (?P<nl>\n)

@@ -11,8 +11,9 @@ import math
 import sys
 from dataclasses import dataclass, field
 
-TYPES = ("real", "string", "track", "tkptr", "event")
-DEFAULTS = {"real": 0.0, "string": "", "event": None, "tkptr": None}
+TYPES = ("real", "string", "vector", "track", "tkptr", "event")
+DEFAULTS = {"real": 0.0, "string": "", "vector": (0.0, 0.0, 0.0), "event": None,
+            "tkptr": None}
 CONSTANTS = {"PI": math.pi, "E": math.e, "HUGE": sys.float_info.max}
 
 

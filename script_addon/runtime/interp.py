@@ -28,9 +28,9 @@ from ..errors import ScriptError, ScriptRuntimeError, ScriptTimeout, line_of
 from ..lang import names
 from ..lang.compiler import Compiler, stack_depth
 from ..lang.parser import parse
-from ..lang.symbols import CONSTANTS, DEFAULTS, Symbols
+from ..lang.symbols import CONSTANTS, Symbols
 from ..devices import output_root
-from . import events
+from . import data, events
 from .fileaccess import FileAccess
 from .userlib import USER_BUILTINS, load_user_builtins
 from .watchdog import Watchdog
@@ -111,6 +111,7 @@ class Runtime:
         self.compiler = Compiler(self.symbols, self.builtins)
         self.sources = {}            # filename -> source text (for carets)
         self.descriptions = {}       # (filename, line, col) -> "sqrt()"
+        self.subscripts = {}         # (filename, line, col) -> an array index's names
         self.watchdog = Watchdog()
         self.roots = []              # root instances of plays (Blender keeps them)
         self.play_hook = None        # Blender: bind instead of running cycles
@@ -136,6 +137,7 @@ class Runtime:
                  _S_fmod=_fmod, _S_pow=_pow, _S_arm=self._arm,
                  _S_start=events.start, _S_stop=events.stop, _S_play=self._play,
                  _S_kill=events.Instance.kill)
+        G.update(data.HELPERS)
 
     def _bind(self, b):
         self.G[names.builtin(b.name)] = types.MethodType(b.fn, self) if b.rt else b.fn
@@ -289,9 +291,11 @@ class Runtime:
         for name, t in unit.new_globals.items():
             key = "v_" + name
             if key not in G:
-                G[key] = self.new_track(name) if t == "track" else DEFAULTS[t]
+                G[key] = data.initial_value(t, name, self.new_track)
         for (line, col), desc in unit.descriptions.items():
             self.descriptions[(unit.filename, line, col)] = desc
+        for (line, col), info in unit.subscripts.items():
+            self.subscripts[(unit.filename, line, col)] = info
         exec(unit.code, G)               # defines f_*, _S_act_*, _S_new_*, _S_unit
         for layout in unit.scripts:
             G["s_" + layout.name] = events.ScriptDef(
@@ -435,15 +439,25 @@ class Runtime:
     def _translate(self, e):
         frames = self._script_frames(e.__traceback__)
         desc = ""
+        index = None
         if frames:
-            _, code, lasti = frames[-1]
+            frame, code, lasti = frames[-1]
             line, col = self._position(code, lasti)
             desc = self.descriptions.get((code.co_filename, line, col), "")
+            index = self.subscripts.get((code.co_filename, line, col))
         where = f" in {desc}" if desc else ""
         if isinstance(e, ScriptTimeout):
             self.watchdog.consume()
             msg = (f"time budget of {self.budget:g} s exceeded: endless loop? "
                    "(raise it with --budget)")
+        elif isinstance(e, KeyError) and index is not None:
+            label, size, pyname = index
+            if size is None and pyname:
+                arr = frame.f_locals.get(pyname, self.G.get(pyname))
+                size = len(arr) if isinstance(arr, dict) else None
+            err = data.index_error(label, e.args[0] if e.args else None, size)
+            err.__cause__ = e
+            return self._locate(err, e)
         elif isinstance(e, ZeroDivisionError):
             msg = "division by zero"
         elif isinstance(e, ValueError):
@@ -478,10 +492,13 @@ class Runtime:
         memo = {}
         for key, value in user.items():
             live = self.G.get(key)
-            if value is not live and hasattr(value, "assign") and hasattr(live, "assign"):
-                if live.marks() != value.marks() or live.nvalues != value.nvalues:
-                    live.assign(value)
-                memo[id(value)] = live
+            pairs = zip(data.tracks_in(value), data.tracks_in(live)) \
+                if value.__class__ is dict else [(value, live)]
+            for value, live in pairs:      # a track, or the tracks of a track array
+                if value is not live and hasattr(value, "assign") and hasattr(live, "assign"):
+                    if live.marks() != value.marks() or live.nvalues != value.nvalues:
+                        live.assign(value)
+                    memo[id(value)] = live
         user, roots, view = copy.deepcopy((user, roots, view), memo)
         self.G.update(user)
         self.roots = roots

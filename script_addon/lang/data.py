@@ -1,0 +1,517 @@
+"""The compiler's data side (SPEC §14): vectors, arrays, lvalues, built-in calls.
+
+:class:`DataCompiler` is a mixin of :class:`~.compiler.Compiler`: it holds
+what the compiler does with vectors (``vec`` arithmetic inlined as tuple
+expressions), arrays (declaration types, indexing, element stores with their
+index checks), the assignable places other than plain variables (``a[i]``,
+``v.x``, ``p[i].y``) and the type-checked calls of built-ins (a vector
+argument standing for three reals). The run-time helpers it calls are
+those of :mod:`script_addon.runtime.data`; the representations are those of
+:mod:`.types`.
+"""
+
+from __future__ import annotations
+
+import ast
+import math
+
+from . import names
+from . import nodes as N
+from .symbols import CONSTANTS, value_type
+from .types import MAX_ELEMENTS, VECTOR_ZERO, ArrayType, TYPE_WORDS, is_array
+
+_VOPS = ("+", "-", "*", "/")
+_KIND_TYPES = {"r": "real", "s": "string", "k": "track", "e": "event", "v": "vector"}
+_RETURNS = {"r": "real", "s": "string", "a": "any", "e": "event", "v": "vector"}
+CHECKERS = {t: names.helper(h) for t, h in (("real", "num"), ("string", "str"),
+                                             ("event", "event"), ("track", "track"),
+                                             ("vector", "vec"))}
+
+
+def _loc(py, n):
+    py.lineno = py.end_lineno = n.line
+    py.col_offset = max(0, n.col - 1)
+    py.end_col_offset = py.col_offset + 1
+    return py
+
+
+def _name(ident, ctx=None):
+    return ast.Name(id=ident, ctx=ctx or ast.Load())
+
+
+def _call(fn, args, n=None):
+    c = ast.Call(func=_name(fn), args=args, keywords=[])
+    return _loc(c, n) if n is not None else c
+
+
+def _sub(value, index, n=None):
+    s = ast.Subscript(value=value, slice=index if isinstance(index, ast.AST)
+                      else ast.Constant(value=index), ctx=ast.Load())
+    return _loc(s, n) if n is not None else s
+
+
+def _simple(a):
+    return isinstance(a, (ast.Name, ast.Constant))
+
+
+def _copy(a):
+    if isinstance(a, ast.Name):
+        return ast.Name(id=a.id, ctx=ast.Load())
+    return ast.Constant(value=a.value)
+
+
+def _seq(binds, final):
+    """``(bind, ..., final)[-1]``: the binds run first, left to right."""
+    if not binds:
+        return final
+    return ast.Subscript(value=ast.Tuple(elts=binds + [final], ctx=ast.Load()),
+                         slice=ast.Constant(value=-1), ctx=ast.Load())
+
+
+class _Ref:
+    """An operand used several times: its first use evaluates and binds it."""
+
+    def __init__(self, compiler, value):
+        if _simple(value):
+            self.first, self.name = value, None
+            self._value = value
+        else:
+            self.name = compiler.temp()
+            self.first = ast.NamedExpr(target=_name(self.name, ast.Store()), value=value)
+        self.used = False
+
+    def bind(self, binds):
+        """Evaluate it now (as one of ``binds``) when it is not a plain name."""
+        if self.name is not None and not self.used:
+            binds.append(self.use())
+
+    def use(self):
+        if not self.used:
+            self.used = True
+            return self.first
+        return _name(self.name) if self.name else _copy(self._value)
+
+
+class DataCompiler:
+    """Mixin: the data side of :class:`~.compiler.Compiler`."""
+
+    # ------------------------------------------------------------ helpers
+    def temp(self):
+        self._temps = getattr(self, "_temps", 0) + 1
+        return names.helper(f"t{self._temps}")
+
+    def hides(self, name, scope):
+        """Does a Script name hide the (not reserved) built-in ``name`` here?"""
+        b = self.builtins.get(name)
+        if b is None or getattr(b, "reserved", True):
+            return False
+        return name in scope.locals or name in self._visible or name in self.symbols.procs
+
+    def reserved(self, name):
+        """Is ``name`` a built-in that Script names cannot hide (Appendix B's)?"""
+        b = self.builtins.get(name)
+        return b is not None and getattr(b, "reserved", True)
+
+    # ------------------------------------------------------------ types
+    def declared_type(self, n, base, dims, param=False):
+        """The type of a declaration ``base name dims`` (dims: nodes, None = open)."""
+        if not dims:
+            return base
+        if base == "tkptr" and not param:
+            raise self.error(n, "an array of tkptr is not allowed (declare a track array)")
+        sizes = []
+        for i, d in enumerate(dims):
+            if d is None:
+                if not param or i != 0:
+                    raise self.error(n, "only the first dimension of an array parameter "
+                                        "may be left open ('real m[][4]')")
+                sizes.append(None)
+                continue
+            sizes.append(self.array_size(d))
+        total = 1
+        for s in sizes:
+            total *= s or 1
+        if total > MAX_ELEMENTS:
+            raise self.error(n, f"array of {total} elements is too large (at most "
+                                f"{MAX_ELEMENTS} elements per array)")
+        return ArrayType("track" if base == "tkptr" else base, tuple(sizes))
+
+    def array_size(self, d):
+        v = self.constant(d)
+        if v is None:
+            raise self.error(d, "an array size must be a constant expression")
+        if not (v >= 1 and float(v).is_integer()):
+            raise self.error(d, f"an array size must be a whole number of at least 1, "
+                                f"not {v:g}")
+        if v > MAX_ELEMENTS:
+            raise self.error(d, f"array of {v:.0f} elements is too large (at most "
+                                f"{MAX_ELEMENTS} elements per array)")
+        return int(v)
+
+    def constant(self, e):
+        """The value of a constant expression (numbers, PI E HUGE, arithmetic), else None."""
+        t = type(e)
+        if t is N.Num:
+            return e.value
+        if t is N.Var and e.name in CONSTANTS:
+            return CONSTANTS[e.name]
+        if t is N.UnOp and e.op == "-":
+            v = self.constant(e.operand)
+            return None if v is None else -v
+        if t is N.BinOp and e.op in ("+", "-", "*", "/", "%", "^"):
+            a, b = self.constant(e.left), self.constant(e.right)
+            if a is None or b is None:
+                return None
+            try:
+                return {"+": lambda: a + b, "-": lambda: a - b, "*": lambda: a * b,
+                        "/": lambda: a / b, "%": lambda: math.fmod(a, b),
+                        "^": lambda: math.pow(a, b)}[e.op]()
+            except (ZeroDivisionError, ValueError, OverflowError):
+                raise self.error(e, "bad constant expression (division by zero or "
+                                    "out of range)") from None
+        return None
+
+    def default_value(self, t):
+        """The Python expression of a fresh variable of type ``t`` (locals)."""
+        if is_array(t):
+            elem = t.elem
+            default = ast.Constant(value=VECTOR_ZERO if elem == "vector" else
+                                   {"real": 0.0, "string": "", "event": None}[elem])
+            return _call(names.helper("array"), [ast.Constant(value=t.dims), default])
+        if t == "vector":
+            return ast.Constant(value=VECTOR_ZERO)
+        return ast.Constant(value={"real": 0.0, "string": "", "event": None,
+                                   "tkptr": None}[t])
+
+    def static_type(self, e, scope):
+        """The type of ``e`` without compiling it ("any" when not known here)."""
+        t = type(e)
+        if t is N.Num:
+            return "real"
+        if t is N.Str:
+            return "string"
+        if t is N.Var:
+            if e.name in scope.locals:
+                return value_type(scope.locals[e.name])
+            if e.name in self._visible:
+                return value_type(self._visible[e.name])
+            return "real" if e.name in CONSTANTS else "any"
+        if t is N.BinOp:
+            if e.op not in _VOPS:
+                return "real"
+            x = e
+            while type(x) is N.BinOp and x.op in _VOPS:
+                if self.static_type(x.right, scope) == "vector":
+                    return "vector"
+                x = x.left
+            return "vector" if self.static_type(x, scope) == "vector" else "real"
+        if t is N.UnOp:
+            return self.static_type(e.operand, scope) if e.op == "-" else "real"
+        if t is N.Call:
+            b = self.builtins.get(e.name)
+            if b is not None and not self.hides(e.name, scope):
+                return _RETURNS.get(b.returns, "any")
+            p = self.symbols.procs.get(e.name)
+            return (p.ret or "any") if p is not None else "any"
+        if t is N.Index:
+            bt = self.static_type(e.base, scope)
+            return bt.row() if is_array(bt) else "any"
+        if t is N.Assign:
+            return self.static_type(e.target, scope)
+        return "real"
+
+    def array_label(self, e):
+        """How an error names the array indexed at ``e``: "array 'a'" or
+        "dimension 2 of array 'm'"."""
+        depth, base = 1, e.base
+        while type(base) is N.Index:
+            depth += 1
+            base = base.base
+        name = f"array '{base.name}'" if type(base) is N.Var else "the array"
+        return name if depth == 1 else f"dimension {depth} of {name}"
+
+    def note_subscript(self, e, bt):
+        """Record what a bad index at ``e`` must say (read by the runtime's errors)."""
+        size, pyname = bt.dims[0], None
+        if size is None and type(e.base) is N.Var:
+            pyname = names.var(e.base.name)
+        self.unit.subscripts[(e.line, e.col)] = (self.array_label(e), size, pyname)
+
+    # ------------------------------------------------------------ expressions
+    def index_expr(self, e, scope):
+        base, bt = self._value(e.base, scope)
+        if not is_array(bt):
+            raise self.error(e, f"'[]' needs an array, not {TYPE_WORDS[bt]}")
+        index = self._numeric_index(e.index, scope)
+        self.note_subscript(e, bt)
+        return _sub(base, index, e), bt.row()
+
+    def _numeric_index(self, e, scope):
+        value, t = self._value(e, scope)
+        if t == "real":
+            return value
+        if t == "any":
+            return _call(names.helper("num"), [value], e)
+        raise self.error(e, f"an array index needs a number, not {TYPE_WORDS[t]}")
+
+    def member_expr(self, e, scope):
+        base, bt = self._value(e.base, scope)
+        if bt == "any":
+            base = _call(names.helper("vec"), [base], e)
+        elif bt != "vector":
+            raise self.error(e, f"'.{'xyz'[e.comp]}' needs a vector, not {TYPE_WORDS[bt]}")
+        return _sub(base, e.comp, e), "real"
+
+    def vector_involved(self, e, scope):
+        return (self.static_type(e.left, scope) == "vector" or
+                self.static_type(e.right, scope) == "vector")
+
+    def vector_binop(self, e, scope):
+        left, lt = self._value(e.left, scope)
+        right, rt = self._value(e.right, scope)
+        return self.vector_arith(e, e.op, left, lt, right, rt), "vector"
+
+    def vector_arith(self, n, op, left, lt, right, rt):
+        """``left op right`` with at least one vector operand, as a tuple expression."""
+        if lt == "any":
+            left, lt = _call(names.helper("vec") if rt == "vector" and op in "+-" else names.helper("num"),
+                             [left], n), ("vector" if op in "+-" else "real")
+        if rt == "any":
+            right, rt = _call(names.helper("vec") if op in "+-" else names.helper("num"), [right], n), \
+                ("vector" if op in "+-" else "real")
+        words = f"{TYPE_WORDS[lt]} and {TYPE_WORDS[rt]}"
+        if op in "+-":
+            if lt != "vector" or rt != "vector":
+                raise self.error(n, f"'{op}' needs two vectors or two numbers, not {words}")
+            a, b = _Ref(self, left), _Ref(self, right)
+            pyop = ast.Add if op == "+" else ast.Sub
+            elts = []
+            for i in range(3):
+                elts.append(ast.BinOp(left=_sub(a.use(), i), op=pyop(), right=_sub(b.use(), i)))
+        elif op == "*":
+            if lt == "vector" and rt == "vector":
+                raise self.error(n, "'*' of two vectors is not defined: use dot(a, b) "
+                                    "or cross(a, b)")
+            if lt == "vector" and rt == "real":
+                v, s, vfirst = _Ref(self, left), _Ref(self, right), True
+            elif lt == "real" and rt == "vector":
+                s, v, vfirst = _Ref(self, left), _Ref(self, right), False
+            else:
+                raise self.error(n, f"'*' needs a vector and a number, not {words}")
+            elts = []
+            for i in range(3):
+                if vfirst:
+                    vi = _sub(v.use(), i)
+                    elts.append(ast.BinOp(left=vi, op=ast.Mult(), right=s.use()))
+                else:
+                    si = s.use()
+                    elts.append(ast.BinOp(left=si, op=ast.Mult(), right=_sub(v.use(), i)))
+        elif op == "/":
+            if lt != "vector" or rt != "real":
+                raise self.error(n, f"'/' needs a vector on the left and a number on "
+                                    f"the right, not {words}")
+            v, s = _Ref(self, left), _Ref(self, right)
+            elts = [ast.BinOp(left=_sub(v.use(), i), op=ast.Div(), right=s.use())
+                    for i in range(3)]
+        else:
+            raise self.error(n, f"'{op}' is not defined for vectors (only + - * / "
+                                f"== != and -v)")
+        return _loc(ast.Tuple(elts=elts, ctx=ast.Load()), n)
+
+    def vector_neg(self, e, value):
+        v = _Ref(self, value)
+        return _loc(ast.Tuple(elts=[ast.UnaryOp(op=ast.USub(), operand=_sub(v.use(), i))
+                                    for i in range(3)], ctx=ast.Load()), e)
+
+    # ------------------------------------------------------------ places
+    def place(self, target, scope, what="'='"):
+        """Resolve an assignable place: ("name", name, type) or ("elem", container,
+        index, type, label, node) or ("comp", inner place, component)."""
+        t = type(target)
+        if t is N.Var:
+            vt = self._target_type(target, target.name, scope)
+            if is_array(vt):
+                raise self.error(target, f"'{target.name}' is an array: whole arrays "
+                                         "cannot be assigned (assign its elements)")
+            return ("name", target.name, vt)
+        if t is N.Index:
+            base, bt = self._value(target.base, scope)
+            if not is_array(bt):
+                raise self.error(target, f"'[]' needs an array, not {TYPE_WORDS[bt]}")
+            et = bt.row()
+            if is_array(et):
+                raise self.error(target, "whole arrays cannot be assigned (give every index)")
+            if et in ("track", "tkptr"):
+                raise self.error(target, "a track cannot be assigned; use the tk* built-ins")
+            index = self._numeric_index(target.index, scope)
+            self.note_subscript(target, bt)
+            return ("elem", base, index, et, self.array_label(target), target)
+        if t is N.Member:
+            if type(target.base) not in (N.Var, N.Index):
+                raise self.error(target, "only a vector variable or array element can have "
+                                         "a component assigned (not a call's result)")
+            inner = self.place(target.base, scope, what)
+            it = inner[2] if inner[0] == "name" else inner[3]
+            if it != "vector":
+                raise self.error(target, f"'.{'xyz'[target.comp]}' needs a vector, "
+                                         f"not {TYPE_WORDS[value_type(it)]}")
+            return ("comp", inner, target.comp)
+        raise self.error(target, "this cannot be assigned")  # pragma: no cover
+
+    def place_type(self, p):
+        return {"name": lambda: p[2], "elem": lambda: p[3], "comp": lambda: "real"}[p[0]]()
+
+    def new_value(self, n, op, current, ptype, value_node, scope, what):
+        """The value ``op`` stores: ``value`` for '=', ``current OP value`` else."""
+        if op == "=":
+            return self._coerce(value_node, ptype, scope, what)
+        sym = op[:-1]
+        if ptype == "vector":
+            if sym in "+-":
+                right, rt = self._value(value_node, scope)
+                return self.vector_arith(n, sym, current(), "vector", right, rt)
+            if sym in "*/":
+                right = self._numeric(value_node, scope, op)
+                return self.vector_arith(n, sym, current(), "vector", right, "real")
+            raise self.error(n, f"'{op}' is not defined for vectors (use += -= *= /=)")
+        if ptype != "real":
+            raise self.error(n, f"'{op}' needs a number, but {what} is "
+                                f"{TYPE_WORDS[value_type(ptype)]}")
+        right = self._numeric(value_node, scope, op)
+        return self._arith(sym, current(), right, n)
+
+    def store(self, n, p, op, value_node, scope, binds, value_fn=None):
+        """The expression that stores into place ``p`` and gives the stored value;
+        ``binds`` receives the walrus bindings that must run first."""
+        kind = p[0]
+        if kind == "name":
+            name = p[1]
+            cur = lambda: self._load_name(n, name, scope)  # noqa: E731
+            new = value_fn(cur) if value_fn else self.new_value(
+                n, op, cur, p[2], value_node, scope, f"'{name}'")
+            return ast.NamedExpr(target=self._store_name(n, name, scope), value=new)
+        if kind == "elem":
+            _, container, index, et, label, node = p
+            c, k = _Ref(self, container), _Ref(self, index)
+            c.bind(binds)
+            k.bind(binds)
+            cur = lambda: _sub(c.use(), k.use(), node)  # noqa: E731
+            new = value_fn(cur) if value_fn else self.new_value(
+                n, op, cur, et, value_node, scope, f"an element of {label}")
+            return _call(names.helper("setix"), [c.use(), k.use(), new, ast.Constant(value=label)], n)
+        _, inner, comp = p
+        holder = {}
+
+        def comp_value(cur_vec):
+            v = _Ref(self, cur_vec())
+            v.bind(binds)
+            holder["v"] = v
+            cur = lambda: _sub(v.use(), comp)  # noqa: E731
+            new = value_fn(cur) if value_fn else self.new_value(
+                n, op, cur, "real", value_node, scope, "a vector component")
+            return _call(names.helper("with"), [v.use(), ast.Constant(value=comp), new])
+
+        return _sub(self.store(n, inner, op, None, scope, binds, comp_value), comp)
+
+    def assign_expr(self, e, scope):
+        p = self.place(e.target, scope)
+        binds = []
+        expr = self.store(e, p, e.op, e.value, scope, binds)
+        return _loc(_seq(binds, expr), e), value_type(self.place_type(p))
+
+    def assign_stmts(self, e, scope):
+        p = self.place(e.target, scope)
+        if p[0] == "elem" and e.op == "=":
+            # the common statement a[i] = x: an inline index check and a store
+            _, container, index, et, label, node = p
+            out = []
+            c, k = container, index
+            if not _simple(c):
+                name = self.temp()
+                out.append(ast.Assign(targets=[_name(name, ast.Store())], value=c))
+                c = _name(name)
+            if not _simple(k):
+                name = self.temp()
+                out.append(ast.Assign(targets=[_name(name, ast.Store())], value=k))
+                k = _name(name)
+            value = self._coerce(e.value, et, scope, f"an element of {label}")
+            store = ast.Assign(targets=[ast.Subscript(value=_copy(c), slice=_copy(k),
+                                                      ctx=ast.Store())], value=value)
+            bad = ast.Expr(value=_call(names.helper("badix"), [_copy(c), _copy(k),
+                                                    ast.Constant(value=label)], node))
+            test = ast.Compare(left=_copy(k), ops=[ast.In()], comparators=[_copy(c)])
+            out.append(ast.If(test=test, body=[store], orelse=[bad]))
+            return [_loc(s, e) for s in out]
+        binds = []
+        expr = self.store(e, p, e.op, e.value, scope, binds)
+        return [_loc(ast.Expr(value=_seq(binds, expr)), e)]
+
+    def incdec_expr(self, e, scope):
+        p = self.place(e.target, scope, f"'{e.op}'")
+        pt = self.place_type(p)
+        if pt != "real":
+            raise self.error(e, f"'{e.op}' needs a number, not {TYPE_WORDS[value_type(pt)]}")
+        binds = []
+        old = self.temp()
+        pyop = ast.Add if e.op == "++" else ast.Sub
+
+        def bump(cur):
+            if e.prefix:
+                return ast.BinOp(left=cur(), op=pyop(), right=ast.Constant(value=1.0))
+            return ast.BinOp(left=ast.NamedExpr(target=_name(old, ast.Store()), value=cur()),
+                             op=pyop(), right=ast.Constant(value=1.0))
+
+        expr = self.store(e, p, None, None, scope, binds, bump)
+        if not e.prefix:
+            expr = ast.Subscript(value=ast.Tuple(elts=[expr, _name(old)], ctx=ast.Load()),
+                                 slice=ast.Constant(value=1), ctx=ast.Load())
+        return _loc(_seq(binds, expr), e), "real"
+
+    # ------------------------------------------------------------ built-ins
+    def builtin_call(self, e, b, scope):
+        name = e.name
+        args, pos = [], 0
+        hi = b.max_args
+        for i, a in enumerate(e.args):
+            kind = b.kind_of_arg(pos)
+            value, t = self._value(a, scope)
+            if t == "vector" and kind == "r" and (hi is None or pos + 3 <= hi) and \
+                    b.kind_of_arg(pos + 1) == "r" and b.kind_of_arg(pos + 2) == "r":
+                args.append(ast.Starred(value=value, ctx=ast.Load()))   # three reals
+                pos += 3
+                continue
+            pos += 1
+            what = f"argument {i + 1} of '{name}'"
+            if is_array(t) and kind != "x":
+                raise self.error(a, f"{what} cannot be an array (pass an element)")
+            if kind == "a":
+                args.append(value)
+            elif kind == "x":
+                if not is_array(t):
+                    raise self.error(a, f"{what} needs an array, not {TYPE_WORDS[t]}")
+                args.append(value)
+            else:
+                want = _KIND_TYPES[kind]
+                if t == want:
+                    args.append(value)
+                elif t == "any":
+                    args.append(_call(CHECKERS[want], [value], a))
+                else:
+                    raise self.error(a, f"{what} needs {TYPE_WORDS[want]}, not "
+                                        f"{TYPE_WORDS[t]}")
+        if pos < b.min_args or (hi is not None and pos > hi):
+            vec = " (a vector counts as three)" if pos != len(e.args) else ""
+            raise self.error(e, f"built-in '{name}' takes {b.arity_text()} "
+                                f"argument{'s' if b.arity_text() != '1' else ''}, "
+                                f"not {pos}{vec}")
+        self.unit.descriptions[(e.line, e.col)] = f"{name}()"
+        return _call(names.builtin(name), args, e), _RETURNS[b.returns]
+
+    def start_into(self, s, call, scope):
+        """``e[i] = start name(...)``: the new instance stored in an event element."""
+        p = self.place(s.target, scope)
+        if self.place_type(p) != "event":
+            raise self.error(s.target, "start can only be assigned to an event")
+        binds = []
+        expr = self.store(s, p, None, None, scope, binds, lambda cur: call)
+        return [_loc(ast.Expr(value=_seq(binds, expr)), s)]
