@@ -68,6 +68,13 @@ def _seq(binds, final):
                          slice=ast.Constant(value=-1), ctx=ast.Load())
 
 
+def _seq_at(binds, final, n):
+    """:func:`_seq` at ``n``'s position, keeping ``final``'s own position if it has one."""
+    if not binds and getattr(final, "lineno", None) is not None:
+        return final
+    return _loc(_seq(binds, final), n)
+
+
 class _Ref:
     """An operand used several times: its first use evaluates and binds it."""
 
@@ -398,7 +405,8 @@ class DataCompiler:
             cur = lambda: _sub(c.use(), k.use(), node)  # noqa: E731
             new = value_fn(cur) if value_fn else self.new_value(
                 n, op, cur, et, value_node, scope, f"an element of {label}")
-            return _call(names.helper("setix"), [c.use(), k.use(), new, ast.Constant(value=label)], n)
+            return _call(names.helper("setix"), [c.use(), k.use(), new,
+                                                 ast.Constant(value=label)], node)
         _, inner, comp = p
         holder = {}
 
@@ -417,7 +425,7 @@ class DataCompiler:
         p = self.place(e.target, scope)
         binds = []
         expr = self.store(e, p, e.op, e.value, scope, binds)
-        return _loc(_seq(binds, expr), e), value_type(self.place_type(p))
+        return _seq_at(binds, expr, e), value_type(self.place_type(p))
 
     def assign_stmts(self, e, scope):
         p = self.place(e.target, scope)
@@ -465,7 +473,7 @@ class DataCompiler:
         if not e.prefix:
             expr = ast.Subscript(value=ast.Tuple(elts=[expr, _name(old)], ctx=ast.Load()),
                                  slice=ast.Constant(value=1), ctx=ast.Load())
-        return _loc(_seq(binds, expr), e), "real"
+        return _seq_at(binds, expr, e), "real"
 
     # ------------------------------------------------------------ built-ins
     def builtin_call(self, e, b, scope):
