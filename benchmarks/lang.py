@@ -7,6 +7,11 @@ runaway guard on) and in hand-written Python, and their ratio:
   * a numeric loop of 10^6 iterations (target <= 1.5x)
   * recursive fib(25) (target <= 1.5x)
   * 10,000 concurrent script instances for 100 cycles (target <= 2x)
+  * vector arithmetic in a loop of 10^5 iterations, against the same in Python
+    with tuples written out per component (target <= 1.5x)
+  * array element reads and writes in a loop of 10^5 iterations, against the
+    same loop on a Python list; Script's numbers are doubles, so Python indexes
+    with int(j) (target <= 1.5x; the ratio to an int counter is printed too)
 and the parse + compile time of a generated 10,000-line program (target < 1 s).
 """
 
@@ -101,6 +106,77 @@ def events_py():
     return g["total"]
 
 
+VECTOR_S = """
+function vecloop(real n) real i; vector p, v, g; {
+    p = vec(0, 0, 10); v = vec(0.5, 0.25, 1); g = vec(0, 0, -0.01);
+    for (i = 0; i < n; i++) {
+        v += g;
+        p = p + v * 0.04;
+        if (p.z < 0) v.z = -v.z;
+    }
+    return p.x + p.y + p.z;
+}
+"""
+
+
+def vecloop_py(n):
+    p = (0.0, 0.0, 10.0)
+    v = (0.5, 0.25, 1.0)
+    g = (0.0, 0.0, -0.01)
+    i = 0.0
+    while i < n:
+        v = (v[0] + g[0], v[1] + g[1], v[2] + g[2])
+        p = (p[0] + v[0] * 0.04, p[1] + v[1] * 0.04, p[2] + v[2] * 0.04)
+        if p[2] < 0:
+            v = (v[0], v[1], -v[2])
+        i += 1.0
+    return p[0] + p[1] + p[2]
+
+
+ARRAY_S = """
+real buf[1000];
+function arrloop(real n) real k, j, s; {
+    s = 0;
+    for (k = 0; k < n; k++)
+        for (j = 0; j < 1000; j++) {
+            buf[j] = buf[j] * 0.5 + j;
+            s = s + buf[j];
+        }
+    return s;
+}
+"""
+
+
+def arrloop_py(n, buf):
+    """The same loop in Python on a list: numbers are doubles, as in Script
+    (and in loop_py), so the list is indexed with int(j)."""
+    s = 0.0
+    k = 0.0
+    while k < n:
+        j = 0.0
+        while j < 1000.0:
+            x = int(j)
+            buf[x] = buf[x] * 0.5 + j
+            s = s + buf[x]
+            j = j + 1.0
+        k += 1.0
+    return s
+
+
+def arrloop_int_py(n, buf):
+    """Idiomatic Python: an int counter (for information, no target)."""
+    s = 0.0
+    k = 0.0
+    while k < n:
+        j = 0
+        while j < 1000:
+            buf[j] = buf[j] * 0.5 + j
+            s = s + buf[j]
+            j += 1
+        k += 1.0
+    return s
+
+
 def generated_program(lines=10000):
     out = ["real a, b, c; track px;"]
     n = 1
@@ -151,9 +227,31 @@ def main():
     assert events_py() == 1e6
     rows.append(("10,000 instances x 100 cycles", t_s, t_p, 2.0))
 
+    vr = Runtime(out=lambda s: None)
+    vr.run_source(VECTOR_S + ARRAY_S, "data.s")
+    vec_s, arr_s = vr.G["f_vecloop"], vr.G["f_arrloop"]
+    assert vec_s(1000.0) == vecloop_py(1000.0)
+    t_s = best(lambda: vr.call_guarded(vec_s, 1e5))
+    t_p = best(lambda: vecloop_py(1e5))
+    rows.append(("vector arithmetic loop 10^5", t_s, t_p, 1.5))
+
+    def arr_script():
+        vr.G["v_buf"].update(dict.fromkeys(vr.G["v_buf"], 0.0))
+        return vr.call_guarded(arr_s, 100.0)
+
+    assert arr_script() == arrloop_py(100.0, [0.0] * 1000)
+    t_s = best(arr_script)
+    t_p = best(lambda: arrloop_py(100.0, [0.0] * 1000))
+    rows.append(("array element loop 10^5", t_s, t_p, 1.5))
+    t_i = best(lambda: arrloop_int_py(100.0, [0.0] * 1000))
+    rows.append(("  (same, Python with an int counter)", t_s, t_i, None))
+
     print(f"{'workload':34s} {'Script':>9s} {'Python':>9s} {'ratio':>7s} {'target':>7s}")
     for name, ts, tp, target in rows:
         ratio = ts / tp
+        if target is None:
+            print(f"{name:34s} {ts * 1e3:8.1f}ms {tp * 1e3:8.1f}ms {ratio:6.2f}x      -")
+            continue
         flag = "ok" if ratio <= target else "OVER"
         print(f"{name:34s} {ts * 1e3:8.1f}ms {tp * 1e3:8.1f}ms {ratio:6.2f}x {target:5.1f}x  {flag}")
 

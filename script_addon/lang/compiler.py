@@ -643,7 +643,7 @@ class Compiler(DataCompiler):
             return self._binop(e, scope)
         if t is N.UnOp:
             if e.op == "-" and self.static_type(e.operand, scope) == "vector":
-                return self.vector_neg(e, self._value(e.operand, scope)[0]), "vector"
+                return self.vector_neg(e, scope), "vector"
             if e.op == "-":
                 operand = self._numeric(e.operand, scope, "-")
                 return _loc(ast.UnaryOp(op=ast.USub(), operand=operand), e), "real"

@@ -274,9 +274,46 @@ class DataCompiler:
                 self.static_type(e.right, scope) == "vector")
 
     def vector_binop(self, e, scope):
-        left, lt = self._value(e.left, scope)
-        right, rt = self._value(e.right, scope)
-        return self.vector_arith(e, e.op, left, lt, right, rt), "vector"
+        """A vector expression as one tuple of three scalar expressions: the
+        operators of a tree like ``p + v * dt`` are fused per component, each
+        operand that is not a plain name evaluated once (in component 0, left
+        to right)."""
+        return _loc(ast.Tuple(elts=self.components(e, scope), ctx=ast.Load()), e), "vector"
+
+    def components(self, e, scope):
+        t = type(e)
+        if t is N.BinOp and e.op in _VOPS:
+            op = e.op
+            lt, rt = self.static_type(e.left, scope), self.static_type(e.right, scope)
+            pyop = {"+": ast.Add, "-": ast.Sub, "*": ast.Mult, "/": ast.Div}[op]
+            if op in "+-" and lt == rt == "vector":
+                L, R = self.components(e.left, scope), self.components(e.right, scope)
+                return [_loc(ast.BinOp(left=L[i], op=pyop(), right=R[i]), e) for i in range(3)]
+            if op in "*/" and lt == "vector" and rt == "real":
+                V = self.components(e.left, scope)
+                s = _Ref(self, self._numeric(e.right, scope, op))
+                return [_loc(ast.BinOp(left=V[i], op=pyop(), right=s.use()), e)
+                        for i in range(3)]
+            if op == "*" and lt == "real" and rt == "vector":
+                s = _Ref(self, self._numeric(e.left, scope, op))
+                first = s.use()
+                V = self.components(e.right, scope)
+                return [_loc(ast.BinOp(left=first if i == 0 else s.use(), op=pyop(),
+                                       right=V[i]), e) for i in range(3)]
+            left, lt = self._value(e.left, scope)     # errors, and values of unknown type
+            right, rt = self._value(e.right, scope)
+            value = self.vector_arith(e, op, left, lt, right, rt)
+        elif t is N.UnOp and e.op == "-" and self.static_type(e.operand, scope) == "vector":
+            return [_loc(ast.UnaryOp(op=ast.USub(), operand=c), e)
+                    for c in self.components(e.operand, scope)]
+        else:
+            value, vt = self._value(e, scope)
+            if vt == "any":
+                value = _call(names.helper("vec"), [value], e)
+            elif vt != "vector":     # pragma: no cover - static_type said vector
+                raise self.error(e, f"expected a vector, not {TYPE_WORDS[vt]}")
+        v = _Ref(self, value)
+        return [_sub(v.use(), i) for i in range(3)]
 
     def vector_arith(self, n, op, left, lt, right, rt):
         """``left op right`` with at least one vector operand, as a tuple expression."""
@@ -325,10 +362,8 @@ class DataCompiler:
                                 f"== != and -v)")
         return _loc(ast.Tuple(elts=elts, ctx=ast.Load()), n)
 
-    def vector_neg(self, e, value):
-        v = _Ref(self, value)
-        return _loc(ast.Tuple(elts=[ast.UnaryOp(op=ast.USub(), operand=_sub(v.use(), i))
-                                    for i in range(3)], ctx=ast.Load()), e)
+    def vector_neg(self, e, scope):
+        return _loc(ast.Tuple(elts=self.components(e, scope), ctx=ast.Load()), e)
 
     # ------------------------------------------------------------ places
     def place(self, target, scope, what="'='"):
@@ -374,6 +409,13 @@ class DataCompiler:
             return self._coerce(value_node, ptype, scope, what)
         sym = op[:-1]
         if ptype == "vector":
+            if sym in "+-" and self.static_type(value_node, scope) == "vector":
+                cur = _Ref(self, current())
+                C = [_sub(cur.use(), i) for i in range(3)]
+                R = self.components(value_node, scope)
+                pyop = ast.Add if sym == "+" else ast.Sub
+                return _loc(ast.Tuple(elts=[ast.BinOp(left=C[i], op=pyop(), right=R[i])
+                                            for i in range(3)], ctx=ast.Load()), n)
             if sym in "+-":
                 right, rt = self._value(value_node, scope)
                 return self.vector_arith(n, sym, current(), "vector", right, rt)
