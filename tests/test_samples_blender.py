@@ -53,7 +53,7 @@ from script_addon.bridge import session as S
 pytestmark = pytest.mark.bpy
 
 SAMPLES = ROOT / "samples"
-NAMES = ["ex1_bounce_rotate.s", "ex2_roll.s", "ex3_arm.s", "ex4_cycle.s",
+NAMES = ["ex1_bounce_rotate.s", "ex2_roll.s", "ex3_arm.s", "ex4_cycle.s", "flock.s",
          "ex5_keyframe.s", "ex6_bounce.s", "ex7_arm.s", "dm.s"]
 
 #: A bound on the reference play, so that a broken sample fails instead of hanging.
