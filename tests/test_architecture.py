@@ -28,7 +28,11 @@ STEP_TWO_CYCLES = [
 #: Imports of the package's own modules inside functions: (module, imported).
 #: Allowed for good: the terminal reaches the bpy-only headless renderer only
 #: with ``--render`` (bpy is an optional heavy dependency).
-LATE_IMPORTS_ALLOWED = {("script_addon.cli", "script_addon.bridge.headless")}
+LATE_IMPORTS_ALLOWED = {("script_addon.cli", "script_addon.bridge.headless"),
+                        # the farm: bake and the worker's render and movie need bpy
+                        ("script_addon.farm.entry", "script_addon.bridge.farm_bake"),
+                        ("script_addon.farm.worker", "script_addon.bridge.headless"),
+                        ("script_addon.farm.worker", "script_addon.bridge.movie")}
 #: Left for step two: the fcurve_tracks/session/track_tools cycle, and the
 #: session and the runtime's play code (issue 11 rewrites them).
 STEP_TWO_LATE_IMPORTS = {

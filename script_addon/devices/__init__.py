@@ -8,7 +8,9 @@
 The device is chosen by ``options["display"]`` (the command line's
 ``--display``, the Blender panel), else the ``SCRIPT_DISPLAY`` environment
 variable, else ``none``. ``options["output"]`` says where it writes (a ``.rgs``
-file or ``-`` for regis, a folder or a file pattern for vs100).
+file or ``-`` for regis, a folder or a file pattern for vs100);
+``options["mono"]`` (the command line's ``--mono``) draws every regis line in
+one colour (white).
 
 The runtime holds the open device as ``rt.display`` (``None`` when closed);
 :func:`open_display` opens one for ``rt``, :func:`close_display` closes it (call
@@ -68,9 +70,10 @@ def output_root(options):
     return None
 
 
-def open_device(kind, output=None, write=None, check_write=None) -> Device:
+def open_device(kind, output=None, write=None, check_write=None, mono=False) -> Device:
     """Open a device. For regis, ``output`` None or ``"-"`` writes live through
-    ``write`` (default ``sys.stdout``); any other output is a file path.
+    ``write`` (default ``sys.stdout``); any other output is a file path; ``mono``
+    draws every line white.
     ``check_write(path)`` (the runtime's file rules) is asked before any file
     is created or written, and raises when the program may not write there."""
     if kind == "none":
@@ -83,7 +86,7 @@ def open_device(kind, output=None, write=None, check_write=None) -> Device:
                 def write(text):
                     sys.stdout.write(text)
                     sys.stdout.flush()
-            return RegisDevice(write)
+            return RegisDevice(write, mono=mono)
         if check_write is not None:
             check_write(output)
         try:
@@ -92,7 +95,14 @@ def open_device(kind, output=None, write=None, check_write=None) -> Device:
             raise ScriptRuntimeError(
                 f"regis: cannot open {str(output)!r} for writing: {exc.strerror}") \
                 from None
-        return RegisDevice(fh.write, finish=fh.close, flush=fh.flush)
+        try:                     # the device writes the stream's setup at once
+            return RegisDevice(fh.write, finish=fh.close, flush=fh.flush, mono=mono)
+        except BaseException:
+            try:
+                fh.close()
+            except OSError:
+                pass             # the error being raised says it already
+            raise
     raise ScriptRuntimeError(f"unknown display {kind!r}; use regis, vs100 or none")
 
 
@@ -103,7 +113,8 @@ def open_display(rt) -> Device:
     write = getattr(rt, "write", None)
     files = getattr(rt, "files", None)
     dev = open_device(kind, options.get("output"), write,
-                      check_write=files.check_write if files is not None else None)
+                      check_write=files.check_write if files is not None else None,
+                      mono=bool(options.get("mono")))
     rt.display = dev
     return dev
 
