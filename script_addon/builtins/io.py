@@ -14,7 +14,7 @@ def read(rt):
 
 
 @builtin("print", "s a*", "Print with a C printf format: %d %i %f %e %g %s %c %x %o %%, "
-         "flags, width and precision.", "io")
+         "flags, width and precision; %v for a vector.", "io")
 def print_(rt, fmt, *args):
     rt.write(format_c(fmt, args))
     return 0.0
