@@ -196,3 +196,13 @@ script s(real b[];) { b[t % 3] = t; p[0].x = t; tkinsert(tr[1], t, t * 2); }
     # the restored instance still refers to the restored global array
     events.activate(rt.roots[0])
     assert rt.G["v_a"][1.0] == 4.0
+
+
+def test_a_local_hides_a_builtin_only_in_its_procedure():
+    out = printed('''
+real a[4];
+function f() real len; { len = 2; return len * 10; }
+function g(real dist) { return dist + len(a); }
+print("%g %g %g\\n", f(), g(1), len(a));
+''')
+    assert out == "20 5 4\n"
