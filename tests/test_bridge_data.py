@@ -148,3 +148,40 @@ def test_graph_editor_derivative_views_agree_with_the_builtins(addon):
         fn = {"px": dspline_value, "py": dlinear_value, "pz": daccmotion_value}[name]
         for x, y in pts[1:-1:7]:
             assert y == pytest.approx(fn(track, x), rel=1e-5, abs=1e-5), (name, x)
+
+
+ARRAY_TRACKS = """
+track tr[2];
+real acc, k;
+for (k = 0; k <= 100; k = k + 10) { tkinsert(tr[0], k, cos(k)); tkinsert(tr[1], k, sin(k)); }
+script s() { acc = acc + spline(tr[1], t) + dspline(tr[0], t); }
+play s();
+"""
+
+
+def test_a_graph_editor_edit_of_an_array_track_is_kept_by_every_checkpoint(addon):
+    from script_addon.tracks import Track, spline_value
+    from script_addon.tracks.derivatives import dspline_value
+    from test_fcurve_util import tick
+
+    scene = bpy.context.scene
+    sess = run_program(ARRAY_TRACKS)
+    assert sess.error is None, sess.error
+    tr1 = sess.rt.G["v_tr"][1.0]
+    assert tr1.name == "tr[1]" and tr1.curve(0) is not None      # an F-curve track
+    scene.frame_set(scene.frame_start + 100)
+    assert sorted(sess.checkpoints) == [0, 20, 40, 60, 80, 100]
+    fc = tr1.curve(0)
+    fc.keyframe_points[7].co = (70.0, 3.0)                # key 70 of tr[1]
+    fc.update()
+    tick()
+    edited = tr1.marks()
+    assert dict(edited)[70.0][0] == 3.0
+    # seeking back restores checkpoints: they carry the edit, the track keeps it
+    for f in (5, 45, 100, 0, 100):
+        scene.frame_set(scene.frame_start + f)
+        assert sess.rt.G["v_tr"][1.0] is tr1 and tr1.marks() == edited, f
+    t0 = Track("a", sess.rt.G["v_tr"][0.0].marks())
+    want = sum(spline_value(Track("b", edited), float(t)) + dspline_value(t0, float(t))
+               for t in range(101))
+    assert sess.rt.G["v_acc"] == pytest.approx(want, rel=1e-12)

@@ -78,6 +78,7 @@ from bisect import bisect_right
 import bpy
 import numpy as np
 
+from ..runtime.data import track_named
 from ..tracks.interp import spline_value
 from ..tracks.track import Track, norm_key
 from ..tracks.vectorized import bezier_handles
@@ -880,6 +881,8 @@ class TrackFactory:
 
 _INTERPOLATING = {"linear": LINEAR, "accmotion": ACCMOTION}
 _QUERIES = ("tkkey", "tklast", "tkprev", "tknext", "tkget")
+#: read the track at a time, like the interpolating ones, without fixing its kind
+_DERIVATIVES = ("dspline", "ddspline", "dlinear", "daccmotion")
 
 
 def _interpolating(fn, kind, factory):
@@ -923,6 +926,14 @@ def _mkspline(fn, factory):
     return call
 
 
+def _reading(fn, factory):
+    def call(trk, t, *rest):
+        if trk.__class__ is FCurveTrack:
+            trk._observe(None, t, factory)
+        return fn(trk, t, *rest)
+    return call
+
+
 def _query(fn, factory):
     def call(trk, *args):
         if trk.__class__ is FCurveTrack:
@@ -949,6 +960,10 @@ def attach(session, rt):
         fn = G.get("b_" + name)
         if fn is not None:
             G["b_" + name] = _query(fn, factory)
+    for name in _DERIVATIVES:
+        fn = G.get("b_" + name)
+        if fn is not None:
+            G["b_" + name] = _reading(fn, factory)
     return factory
 
 
@@ -1049,10 +1064,9 @@ def _apply(session, edits, reseek):
 def patch_checkpoints(session, track, edit):
     """Apply ``edit`` to the track in every checkpoint, so that restoring one
     keeps the user's edit (restore makes the live track equal to its copy)."""
-    var = "v_" + track.name
     for snap in session.checkpoints.values():
         try:
-            copy = snap[0][0].get(var)
+            copy = track_named(snap[0][0], track.name)
         except (TypeError, IndexError, AttributeError, KeyError):
             continue
         if isinstance(copy, Track) and copy is not track:

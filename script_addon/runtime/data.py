@@ -89,4 +89,17 @@ def tracks_in(value):
     return out
 
 
+def track_named(user_vars, name):
+    """The track called ``name`` (``px``, or ``tr[1]`` of a track array) among a
+    snapshot's variables (Python names to values); None when there is none."""
+    base, _, rest = name.partition("[")
+    value = user_vars.get(names.var(base))
+    if rest:
+        for part in rest.rstrip("]").split("]["):
+            if value.__class__ is not dict or not part.isdigit():
+                return None
+            value = value.get(float(part))
+    return value
+
+
 __all__ = ["HELPERS", "ArrayType", "index_error", "initial_value", "tracks_in"]
