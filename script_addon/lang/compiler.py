@@ -28,7 +28,7 @@ from ..errors import ScriptSyntaxError
 from . import nodes as N
 from .data import CHECKERS, DataCompiler
 from .symbols import CONSTANTS, ProcSym, Symbols, value_type
-from .types import TYPE_WORDS, is_array
+from .types import TYPE_WORDS, is_array, spelled
 
 MAX_DEPTH = 300          # nesting of expressions and statements
 MAX_LOOPS = 20           # nested loops in one procedure (CPython's block limit)
@@ -224,18 +224,13 @@ class Compiler(DataCompiler):
         out = []
         for item in d.items:
             self._check_new_name(item, item.name, "variable")
-            t = self.declared_type(item, d.type, item.dims)
+            t = self.decl_type(item, d.type)
             old = self.symbols.globals.get(item.name)
             if old is not None and old != t:
-                raise self.error(item, f"'{item.name}' redeclared as "
-                                       f"{t.spelled() if is_array(t) else t} "
-                                       f"(it is a "
-                                       f"{old.spelled() if is_array(old) else old})")
+                raise self.error(item, f"'{item.name}' redeclared as {spelled(t)} "
+                                       f"(it is a {spelled(old)})")
             if t == "track" and item.init is not None:
                 raise self.error(item.init, "a track cannot have an initial value")
-            if is_array(t) and item.init is not None:
-                raise self.error(item.init, "an array cannot have an initial value "
-                                            "(assign its elements)")
             if old is None:
                 self.symbols.globals[item.name] = t
                 self.unit.new_globals[item.name] = t
@@ -276,11 +271,7 @@ class Compiler(DataCompiler):
                                            f"'{p.name}'")
                 if item.name in CONSTANTS or self.reserved(item.name):
                     raise self.error(item, f"'{item.name}' cannot be used as a variable name")
-                t = self.declared_type(item, d.type, item.dims)
-                if is_array(t) and item.init is not None:
-                    raise self.error(item.init, "an array cannot have an initial value "
-                                                "(assign its elements)")
-                scope.locals[item.name] = t
+                scope.locals[item.name] = self.decl_type(item, d.type)
         return scope
 
     def _procdef(self, p):

@@ -143,6 +143,14 @@ class DataCompiler:
                                 f"{MAX_ELEMENTS} elements per array)")
         return ArrayType("track" if base == "tkptr" else base, tuple(sizes))
 
+    def decl_type(self, item, base):
+        """The type of the declarator ``item`` of a ``base`` declaration."""
+        t = self.declared_type(item, base, item.dims)
+        if is_array(t) and item.init is not None:
+            raise self.error(item.init, "an array cannot have an initial value "
+                                        "(assign its elements)")
+        return t
+
     def array_size(self, d):
         v = self.constant(d)
         if v is None:

@@ -67,6 +67,11 @@ def is_array(t) -> bool:
     return isinstance(t, ArrayType)
 
 
+def spelled(t) -> str:
+    """``real``, ``real[3][4]``: a type as a declaration writes it."""
+    return t.spelled() if isinstance(t, ArrayType) else t
+
+
 _KEYS = []
 
 
