@@ -206,3 +206,37 @@ function g(real dist) { return dist + len(a); }
 print("%g %g %g\\n", f(), g(1), len(a));
 ''')
     assert out == "20 5 4\n"
+
+
+def test_snapshots_keep_references_to_rows_and_copy_every_element_type():
+    _, rt = run('''
+real m[3][4];
+vector p[2];
+string s[2];
+event e[2];
+script row(real r[];) { r[t % 4] = t; }
+script kid() { }
+script boss() { on (t == 0) e[1] = start kid(); p[1].y = t; s[0] = sprintf("%g", t); }
+''')
+    from script_addon.runtime import events
+    G = rt.G
+    roots = [events.start(None, G["s_row"], G["v_m"][1.0]), events.start(None, G["s_boss"])]
+    rt.roots = roots
+    for _ in range(3):
+        for r in rt.roots:
+            events.activate(r)
+    snap = rt.snapshot()
+    want = repr((G["v_m"], G["v_p"], G["v_s"]))
+    for _ in range(3):
+        for r in rt.roots:
+            events.activate(r)
+    assert repr((G["v_m"], G["v_p"], G["v_s"])) != want       # the snapshot is a copy
+    rt.restore(snap)
+    assert repr((G["v_m"], G["v_p"], G["v_s"])) == want
+    # the restored instance writes into the restored global's row, not a copy
+    assert rt.roots[0].m[0] is G["v_m"][1.0]
+    events.activate(rt.roots[0])
+    assert G["v_m"][1.0][3.0] == 3.0
+    # the event array refers to the restored child instance
+    child = rt.roots[1].children[0]
+    assert G["v_e"][1.0] is child

@@ -80,6 +80,11 @@ def tracks_in(value):
     """Every track in an array value (nested), in index order; [] for others."""
     if value.__class__ is not dict:
         return []
+    leaf = value
+    while leaf.__class__ is dict:           # arrays are of one type: look at one
+        leaf = next(iter(leaf.values()))
+    if not hasattr(leaf, "assign"):
+        return []
     out = []
     for v in value.values():
         if v.__class__ is dict:
@@ -87,6 +92,39 @@ def tracks_in(value):
         elif hasattr(v, "assign"):
             out.append(v)
     return out
+
+
+_PLAIN = (float, str, tuple, type(None))
+
+
+def prime_copies(values, memo):
+    """Put into a ``copy.deepcopy`` memo a copy of each array among ``values``
+    whose elements are numbers, strings or vectors (immutable: ``dict()`` of
+    it is a deep copy, many times faster than deepcopy's walk); the rows of a
+    many-dimensional array are entered too, so references to a row stay
+    references. Arrays of events or tracks are left to deepcopy."""
+    for v in values:
+        if v.__class__ is dict and id(v) not in memo:
+            _copy_array(v, memo)
+
+
+def _copy_array(d, memo):
+    first = next(iter(d.values()))
+    if first.__class__ is dict:
+        rows = {}
+        for k, row in d.items():
+            c = memo.get(id(row)) or _copy_array(row, memo)
+            if c is None:
+                return None
+            rows[k] = c
+        memo[id(d)] = rows
+        return rows
+    plain = _PLAIN
+    for x in d.values():
+        if x.__class__ not in plain:
+            return None
+    c = memo[id(d)] = dict(d)
+    return c
 
 
 def track_named(user_vars, name):

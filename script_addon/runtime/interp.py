@@ -478,7 +478,9 @@ class Runtime:
     def snapshot(self):
         """A deep copy of the program state: globals, event trees, world."""
         user = {k: v for k, v in self.G.items() if k.startswith("v_")}
-        state = copy.deepcopy((user, self.roots, self.view))
+        memo = {}
+        self._prime(user, self.roots, memo)
+        state = copy.deepcopy((user, self.roots, self.view), memo)
         world = self._world.snapshot() if self._world is not None and \
             hasattr(self._world, "snapshot") else None
         return state, world
@@ -497,12 +499,22 @@ class Runtime:
                     if live.marks() != value.marks() or live.nvalues != value.nvalues:
                         live.assign(value)
                     memo[id(value)] = live
+        self._prime(user, roots, memo)
         user, roots, view = copy.deepcopy((user, roots, view), memo)
         self.G.update(user)
         self.roots = roots
         self.view = view
         if world is not None:
             self._world.restore(world)
+
+    @staticmethod
+    def _prime(user, roots, memo):
+        """Fast copies of the plain arrays of globals and script memories."""
+        values = list(user.values())
+        for root in roots:
+            for inst, _ in events.walk(root):
+                values.extend(inst.m)
+        data.prime_copies(values, memo)
 
     def close(self):
         """End of session: close the display device."""
