@@ -23,7 +23,7 @@ name is used instead of it in its scope.
 A built-in whose ``rt`` flag is true receives the running
 :class:`~script_addon.runtime.interp.Runtime` as its first argument; the
 others are plain functions of their Script arguments. Every built-in returns a
-float or a str.
+float, a str or (kind ``v``) a vector, a tuple of three floats.
 """
 
 from __future__ import annotations
