@@ -216,8 +216,14 @@ def test_sscollision_from_script_and_errors():
         run('ldobj("room");\nprint("%g", objcollision("room", 0,0,0, 1,0,0, -1));\n')
     assert "radius -1" in ei.value.message and ei.value.line == 2
     with pytest.raises(ScriptError) as ei:
-        run('print("%g", colnormal());\n')
-    assert "vectors" in ei.value.message and ei.value.line == 1
+        run('print("%v", colnormal());\n')
+    assert "no objcollision has hit" in ei.value.message and ei.value.line == 1
+    # with the vector type (SPEC §14) a program holds the contact as vectors
+    _, out = run('vector n, p;\nldobj("room");\n'
+                 'f = objcollision("room", vec(0, 0, 0), vec(0, 0, -30), 1);\n'
+                 'n = colnormal(); p = colpoint();\n'
+                 'print("%g %v %v %g\\n", f * 30, n, p, dot(n, vec(0, 0, 1)));\n')
+    assert out == "9 (0, 0, 1) (0, 0, -10) 1\n"
     rt = interp.Runtime(out=lambda s: None, options={})
     with pytest.raises(ScriptError, match="no objcollision has hit"):
         BUILTINS.get("colpoint").fn(rt)

@@ -69,7 +69,7 @@ def _check_area(rt, area, what):
 # ---------------------------------------------------------- menu selection
 @builtin("selection", "s s r?", "A menu NAME of items \"a|b|c\" in the menu area: the "
          "index of the selected item (-1 for none); with INCLUSIVE 1, several items may "
-         "be selected and it returns how many are (--set NAME=ITEM or NAME=a,b).", GROUP)
+         "be selected and it returns how many are (--set NAME=ITEM or NAME=a,b).", GROUP, reserved=False)
 def selection(rt, name, items, inclusive=0.0):
     options = split_items(items)
     if len(options) > 52:
@@ -89,7 +89,7 @@ def selection(rt, name, items, inclusive=0.0):
 
 
 @builtin("selected", "s a", "1 if ITEM (an index or an item's word) is selected in the "
-         "menu NAME, else 0.", GROUP)
+         "menu NAME, else 0.", GROUP, reserved=False)
 def selected(rt, name, item):
     c = _menu_control(rt, name)
     index = menu_index(c, item)
@@ -101,7 +101,7 @@ def selected(rt, name, item):
 
 @builtin("push_selection", "s", "Make the menu NAME the current menu of the menu area, "
          "above the menus before it (a hierarchy); pushing the current menu again does "
-         "nothing. Returns the depth.", GROUP)
+         "nothing. Returns the depth.", GROUP, reserved=False)
 def push_selection(rt, name):
     _menu_control(rt, name)
     board, cycle = board_at(rt)
@@ -113,7 +113,7 @@ def push_selection(rt, name):
 
 
 @builtin("pop_selection", "", "Go back to the menu below the current one in the "
-         "hierarchy; returns the depth left.", GROUP)
+         "hierarchy; returns the depth left.", GROUP, reserved=False)
 def pop_selection(rt):
     board, cycle = board_at(rt)
     stack = board.stack_at(cycle)
@@ -125,7 +125,7 @@ def pop_selection(rt):
 
 @builtin("wait_selection", "s", "Wait until the user picks an item of the menu NAME "
          "(a line of standard input in the terminal: the item or its index); returns "
-         "the item's index.", GROUP)
+         "the item's index.", GROUP, reserved=False)
 def wait_selection(rt, name):
     c = _menu_control(rt, name)
     _check_area(rt, "menu", "wait_selection")
@@ -140,7 +140,7 @@ def wait_selection(rt, name):
 
 # ---------------------------------------------------------- parameter control
 @builtin("dial", "s r r r?", "A dial NAME from MIN to MAX in the parameter-control area: "
-         "its value (DEFAULT, or MIN, until it is turned; --set NAME=V).", GROUP)
+         "its value (DEFAULT, or MIN, until it is turned; --set NAME=V).", GROUP, reserved=False)
 def dial(rt, name, lo, hi, default=None):
     _range("dial", name, lo, hi)
     default = lo if default is None else clamp(default, lo, hi)
@@ -151,7 +151,7 @@ def dial(rt, name, lo, hi, default=None):
 
 
 @builtin("locator2", "s r", "Coordinate I (0 u, 1 v, each 0 to 1) of the last point "
-         "picked in the 2-D locator NAME (the centre until one is; --set NAME=u,v).", GROUP)
+         "picked in the 2-D locator NAME (the centre until one is; --set NAME=u,v).", GROUP, reserved=False)
 def locator2(rt, name, i):
     if i not in (0.0, 1.0):
         raise ScriptRuntimeError(f"locator2 coordinate must be 0 or 1, not {i:g}")
@@ -170,7 +170,7 @@ def _input_control(rt, name, kinds, what):
 
 
 @builtin("wait_button", "s", "Wait until the button NAME is pressed (a line of standard "
-         "input in the terminal); returns 1.", GROUP)
+         "input in the terminal); returns 1.", GROUP, reserved=False)
 def wait_button(rt, name):
     c = declare(rt, Control("button", name, 0.0, 1.0, 0.0))
     _check_area(rt, "control", "wait_button")
@@ -180,7 +180,7 @@ def wait_button(rt, name):
 
 
 @builtin("wait_value", "s", "Wait until the slider or dial NAME gets a new value (a "
-         "number on standard input in the terminal); returns it.", GROUP)
+         "number on standard input in the terminal); returns it.", GROUP, reserved=False)
 def wait_value(rt, name):
     c = _input_control(rt, name, ("slider", "dial"), "wait_value")
     _check_area(rt, "control", "wait_value")
@@ -192,7 +192,7 @@ def wait_value(rt, name):
 
 
 @builtin("wait_text", "s", "Wait until the text field NAME is edited (a line of standard "
-         "input in the terminal); returns the text.", GROUP, returns="s")
+         "input in the terminal); returns the text.", GROUP, returns="s", reserved=False)
 def wait_text(rt, name):
     c = _input_control(rt, name, ("textfield",), "wait_text")
     ui = ui_of(rt)
@@ -203,7 +203,7 @@ def wait_text(rt, name):
 
 @builtin("wait_point", "s", "Wait until a point is picked in the 2-D locator NAME "
          "(\"u,v\" on standard input in the terminal); returns its u, locator2(NAME, 1) "
-         "gives its v.", GROUP)
+         "gives its v.", GROUP, reserved=False)
 def wait_point(rt, name):
     c = _input_control(rt, name, ("locator2",), "wait_point")
     _check_area(rt, "control", "wait_point")
@@ -216,7 +216,7 @@ def wait_point(rt, name):
 
 @builtin("wait_locator", "s", "Wait until the 3-D locator NAME (an object, or \"cursor\") "
          "moves (\"x,y,z\" on standard input in the terminal); returns its x, "
-         "locator(NAME, 1) and locator(NAME, 2) give y and z.", GROUP)
+         "locator(NAME, 1) and locator(NAME, 2) give y and z.", GROUP, reserved=False)
 def wait_locator(rt, name):
     if not name:
         raise ScriptRuntimeError("wait_locator: a locator needs an object name or \"cursor\"")
@@ -230,14 +230,14 @@ def wait_locator(rt, name):
 
 # ---------------------------------------------------------------- output
 @builtin("textlabel", "s s a*", "Show the text label NAME in the data-viewing area (printf "
-         "format and arguments, as print); returns 0.", GROUP)
+         "format and arguments, as print); returns 0.", GROUP, reserved=False)
 def textlabel(rt, name, fmt, *args):
     show(rt, "label", name, format_c(fmt, args).rstrip("\n"))
     return 0.0
 
 
 @builtin("symbol", "s s", "Show the graphical symbol SHAPE (circle, square, triangle, "
-         "diamond, cross, arrow) named NAME in the data-viewing area; returns 0.", GROUP)
+         "diamond, cross, arrow) named NAME in the data-viewing area; returns 0.", GROUP, reserved=False)
 def symbol(rt, name, shape):
     if shape not in SYMBOLS:
         raise ScriptRuntimeError(f"symbol '{name}': no shape {shape!r} "
@@ -257,15 +257,15 @@ def _bar(kind):
 
 
 builtin("vbar", "s r r r", "Show VALUE as a vertical bar NAME from MIN to MAX in the "
-        "data-viewing area; returns VALUE.", GROUP)(_bar("vbar"))
+        "data-viewing area; returns VALUE.", GROUP, reserved=False)(_bar("vbar"))
 builtin("hbar", "s r r r", "Show VALUE as a horizontal bar NAME from MIN to MAX; "
-        "returns VALUE.", GROUP)(_bar("hbar"))
+        "returns VALUE.", GROUP, reserved=False)(_bar("hbar"))
 builtin("scale", "s r r r", "Show VALUE as a pointer on a scale NAME from MIN to MAX "
-        "(ten divisions); returns VALUE.", GROUP)(_bar("scale"))
+        "(ten divisions); returns VALUE.", GROUP, reserved=False)(_bar("scale"))
 
 
 @builtin("pie", "s r+", "Show a pie chart NAME of the VALUES (each slice in proportion; "
-         "negative values count as 0); returns their sum.", GROUP)
+         "negative values count as 0); returns their sum.", GROUP, reserved=False)
 def pie(rt, name, *values):
     _finite("pie", *values)
     vals = tuple(max(0.0, float(v)) for v in values)
@@ -274,7 +274,7 @@ def pie(rt, name, *values):
 
 
 @builtin("plot", "s r r", "Add the point (X, Y) to the 2-D plot NAME in the data-viewing "
-         "area (it keeps the last 512 points, scaled to fit); returns Y.", GROUP)
+         "area (it keeps the last 512 points, scaled to fit); returns Y.", GROUP, reserved=False)
 def plot(rt, name, x, y):
     _finite("plot", x, y)
     board, cycle = show(rt, "plot", name, 0.0)
@@ -282,7 +282,7 @@ def plot(rt, name, x, y):
     return float(y)
 
 
-@builtin("clearplot", "s", "Remove every point of the 2-D plot NAME; returns 0.", GROUP)
+@builtin("clearplot", "s", "Remove every point of the 2-D plot NAME; returns 0.", GROUP, reserved=False)
 def clearplot(rt, name):
     board, cycle = show(rt, "plot", name, 0.0)
     board.clear_plot(name, cycle)
@@ -299,12 +299,12 @@ def _set_area(rt, name, on, what):
 
 
 @builtin("enable_area", "s", "Enable the screen area NAME (menu, control, prompt or view): "
-         "it is shown and takes input again. Returns 1 if it was enabled.", GROUP)
+         "it is shown and takes input again. Returns 1 if it was enabled.", GROUP, reserved=False)
 def enable_area(rt, name):
     return _set_area(rt, name, True, "enable_area")
 
 
 @builtin("disable_area", "s", "Disable the screen area NAME (menu, control, prompt or "
-         "view): it is not shown and takes no input. Returns 1 if it was enabled.", GROUP)
+         "view): it is not shown and takes no input. Returns 1 if it was enabled.", GROUP, reserved=False)
 def disable_area(rt, name):
     return _set_area(rt, name, False, "disable_area")

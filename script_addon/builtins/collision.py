@@ -65,7 +65,7 @@ def points(who, args, layout):
 @builtin("objcollision", "s a a a a? a? a? a?",
          "objcollision(obj, p0, p1, r) (or six reals for p0, p1): fraction in [0, 1] "
          "of the step at which a sphere of radius r moving from p0 to p1 first "
-         "touches a face, edge or corner of a polygon of obj, or HUGE.", GROUP)
+         "touches a face, edge or corner of a polygon of obj, or HUGE.", GROUP, reserved=False)
 def objcollision(rt, name, *args):
     p0, p1, r = points("objcollision", args, "ppr")
     mesh = object_mesh(rt.world, name)
@@ -87,13 +87,13 @@ def _contact(rt, who):
 
 
 @builtin("colnormal", "", "The unit normal, pointing towards the sphere, of the "
-         "contact of the last objcollision that hit.", GROUP, returns="v")
+         "contact of the last objcollision that hit.", GROUP, returns="v", reserved=False)
 def colnormal(rt):
     return _contact(rt, "colnormal").normal
 
 
 @builtin("colpoint", "", "The point of the object's surface touched by the last "
-         "objcollision that hit.", GROUP, returns="v")
+         "objcollision that hit.", GROUP, returns="v", reserved=False)
 def colpoint(rt):
     return _contact(rt, "colpoint").point
 
@@ -105,13 +105,13 @@ def _component(who, vec, i):
 
 
 @builtin("colnormalc", "r", "Component I (0 x, 1 y, 2 z) of colnormal(), for programs "
-         "without vectors.", GROUP)
+         "without vectors.", GROUP, reserved=False)
 def colnormalc(rt, i):
     return _component("colnormalc", _contact(rt, "colnormalc").normal, i)
 
 
 @builtin("colpointc", "r", "Component I (0 x, 1 y, 2 z) of colpoint(), for programs "
-         "without vectors.", GROUP)
+         "without vectors.", GROUP, reserved=False)
 def colpointc(rt, i):
     return _component("colpointc", _contact(rt, "colpointc").point, i)
 
@@ -119,7 +119,7 @@ def colpointc(rt, i):
 @builtin("sscollision", "a a a a a a a*",
          "sscollision(p0, p1, r1, q0, q1, r2) (or three reals per point): fraction "
          "in [0, 1] of the step at which a sphere moving from p0 to p1 first touches "
-         "one moving from q0 to q1, or HUGE.", GROUP, rt=False)
+         "one moving from q0 to q1, or HUGE.", GROUP, rt=False, reserved=False)
 def sscollision(*args):
     p0, p1, r1, q0, q1, r2 = points("sscollision", args, "pprppr")
     try:

@@ -75,14 +75,34 @@ def getobj(rt, name, param):
     return float(rt.world.getobj(name, param))
 
 
+_TRIPLES = {"pxyz": "loc", "rxyz": "rot", "sxyz": "scale", "color": "color"}
+
+
+@builtin("getobjv", "s s", "A three-valued object parameter as a vector: pxyz rxyz "
+         "sxyz color, or wpxyz (the world position of the object's origin).", GROUP,
+         returns="v", reserved=False)
+def getobjv(rt, name, param):
+    world = rt.world
+    if param == "wpxyz":
+        m = world.world_matrix(name)
+        return (float(m[0][3]), float(m[1][3]), float(m[2][3]))
+    attr = _TRIPLES.get(param)
+    if attr is None:
+        raise ScriptRuntimeError(f"getobjv returns a vector: use pxyz, rxyz, sxyz, color "
+                                 f"or wpxyz, not '{param}'")
+    node = world.lookup(name)
+    a, b, c = getattr(node, attr)
+    return (float(a), float(b), float(c))
+
+
 @builtin("objattr", "s s r?", "Value I (default 0) of the free attribute ATTR of a "
-         "primitive's .prm file, as a real.", GROUP)
+         "primitive's .prm file, as a real.", GROUP, reserved=False)
 def objattr(rt, name, attr, i=0.0):
     return attributes.number(rt.world.lookup(name), attr, i)
 
 
 @builtin("objattrs", "s s", "The text of the free attribute ATTR of a primitive's "
-         ".prm file (its values separated by blanks).", GROUP, returns="s")
+         ".prm file (its values separated by blanks).", GROUP, returns="s", reserved=False)
 def objattrs(rt, name, attr):
     return attributes.text(rt.world.lookup(name), attr)
 
@@ -91,7 +111,7 @@ def objattrs(rt, name, attr):
          "(goal a vector or three reals): turn the free rotation axes of the joints "
          "from ROOT down to EFFECTOR, within their bounds, so that the effector's "
          "origin approaches the goal (damped least squares, at most ITERATIONS "
-         "steps, default 100); the remaining distance.", GROUP)
+         "steps, default 100); the remaining distance.", GROUP, reserved=False)
 def ikchain(rt, root, effector, *args):
     if args and isinstance(args[0], tuple):
         goal, rest = args[0], args[1:]
