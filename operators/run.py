@@ -2,13 +2,22 @@
 
 ``script_anim.run_text``  compile the text, run its top level, bind its plays
                           to the timeline (running it again replaces the run)
+``script_anim.run_script_text``  the same, for Alt P and Text > Run as Script
+                          Program: only on a Script text (``.s``), so that
+                          Blender's own Run Script still runs Python texts
 ``script_anim.rewind``    go to the scene's first frame
 ``script_anim.stop``      the Stop button: ``interrupt()`` becomes 1
 ``script_anim.reset``     remove what the program created, unbind it
 ``script_anim.log_to_text``  copy the program's whole output log into a Text
 
+Run, Rewind, Stop and Reset are undo steps (bridge/handlers.py keeps the
+sessions in step with the scene after an undo).
+
 On a Script error the text cursor goes to the error's line and column, the
 message is reported and the panel shows it; nothing is raised into Blender.
+
+Thin: the work is the session's (``bridge/session.py``); failures are
+reported through ``operators/reporting.py``.
 """
 
 from __future__ import annotations
@@ -18,7 +27,9 @@ from bpy.props import StringProperty
 from bpy.types import Operator
 
 from ..script_addon.bridge import session as S
+from ..script_addon.bridge.i18n import rpt
 from ..script_addon.bridge import ui_state
+from .reporting import attempt
 
 
 def text_of(context, name=""):
@@ -66,8 +77,8 @@ class SCRIPT_ANIM_OT_run_text(Operator):
     """Run the text as a Script program: its top level now, its plays on the timeline"""
 
     bl_idname = "script_anim.run_text"
-    bl_label = "Run Script"
-    bl_options = {"REGISTER"}
+    bl_label = "Run Script Program"
+    bl_options = {"REGISTER", "UNDO"}
 
     text: StringProperty(name="Text", description="Text to run (default: the edited one)",
                          options={"SKIP_SAVE"})
@@ -79,22 +90,21 @@ class SCRIPT_ANIM_OT_run_text(Operator):
     def execute(self, context):
         text = text_of(context, self.text)
         if text is None:
-            self.report({"ERROR"}, "No text to run: open a Script program in the Text Editor")
+            self.report({"ERROR"}, rpt("No text to run: open a Script program in the Text Editor"))
             return {"CANCELLED"}
         scene = context.scene
-        try:
-            sess = S.run_text(text, scene, **ui_state.run_settings(scene, context))
-        except Exception as e:  # noqa: BLE001 - never raise into Blender
-            self.report({"ERROR"}, f"Script: internal error: {type(e).__name__}: {e}")
+        ok, sess = attempt(self, lambda: S.run_text(text, scene,
+                                                    **ui_state.run_settings(scene, context)))
+        if not ok:
             return {"CANCELLED"}
         ui_state.tag_redraw()
         if sess.error is not None:
             jump_to_error(text, sess.error, getattr(context, "space_data", None))
-            self.report({"ERROR"}, first_line(sess.error))
+            self.report({"ERROR"}, rpt(first_line(sess.error)))
             return {"CANCELLED"}
         plays = len(sess.roots)
-        self.report({"INFO"}, f"Ran {text.name}" + (f": {plays} play(s) on the timeline"
-                                                   if plays else ""))
+        self.report({"INFO"}, rpt("Ran %s: %d play(s) on the timeline") % (text.name, plays)
+                    if plays else rpt("Ran %s") % text.name)
         return {"FINISHED"}
 
 
@@ -103,6 +113,7 @@ class SCRIPT_ANIM_OT_rewind(Operator):
 
     bl_idname = "script_anim.rewind"
     bl_label = "Rewind"
+    bl_options = {"REGISTER", "UNDO"}
 
     @classmethod
     def poll(cls, context):
@@ -119,6 +130,7 @@ class SCRIPT_ANIM_OT_stop(Operator):
 
     bl_idname = "script_anim.stop"
     bl_label = "Stop"
+    bl_options = {"REGISTER", "UNDO"}
 
     text: StringProperty(name="Text", options={"SKIP_SAVE"})
 
@@ -127,7 +139,7 @@ class SCRIPT_ANIM_OT_stop(Operator):
         sessions = [sess] if sess is not None else S.sessions_of(context.scene)
         sessions = [s for s in sessions if s.rt is not None]
         if not sessions:
-            self.report({"WARNING"}, "No Script program is running")
+            self.report({"WARNING"}, rpt("No Script program is running"))
             return {"CANCELLED"}
         for s in sessions:
             s.stop()
@@ -140,18 +152,17 @@ class SCRIPT_ANIM_OT_reset(Operator):
 
     bl_idname = "script_anim.reset"
     bl_label = "Reset"
+    bl_options = {"REGISTER", "UNDO"}
 
     text: StringProperty(name="Text", options={"SKIP_SAVE"})
 
     def execute(self, context):
         sess = session_of(context, self.text)
         if sess is None:
-            self.report({"WARNING"}, "This text has not been run")
+            self.report({"WARNING"}, rpt("This text has not been run"))
             return {"CANCELLED"}
-        try:
-            sess.reset()
-        except Exception as e:  # noqa: BLE001
-            self.report({"ERROR"}, f"Script: internal error: {type(e).__name__}: {e}")
+        ok, _ = attempt(self, sess.reset)
+        if not ok:
             return {"CANCELLED"}
         ui_state.tag_redraw()
         return {"FINISHED"}
@@ -168,14 +179,70 @@ class SCRIPT_ANIM_OT_log_to_text(Operator):
     def execute(self, context):
         sess = session_of(context, self.text)
         if sess is None:
-            self.report({"WARNING"}, "This text has not been run")
+            self.report({"WARNING"}, rpt("This text has not been run"))
             return {"CANCELLED"}
         name = f"{sess.key} log"
         log = bpy.data.texts.get(name) or bpy.data.texts.new(name)
         log.from_string("\n".join(sess.log) + "\n")
-        self.report({"INFO"}, f"Log copied to the text '{log.name}'")
+        self.report({"INFO"}, rpt("Log copied to the text '%s'") % log.name)
         return {"FINISHED"}
 
 
+def is_script_text(text):
+    """Is ``text`` a Script program (not Python)? Its name or file ends in
+    ``.s``, or it has been run as one."""
+    if text is None:
+        return False
+    names = (text.name, text.filepath or "")
+    return any(n.lower().endswith(".s") for n in names) or text.name in S.SESSIONS
+
+
+class SCRIPT_ANIM_OT_run_script_text(Operator):
+    """Run the Script text as a Script program (Alt P on a .s text; a Python text runs as Python)"""
+
+    bl_idname = "script_anim.run_script_text"
+    bl_label = "Run Script Program"
+    bl_options = {"REGISTER", "UNDO"}
+
+    text: StringProperty(name="Text", description="Text to run (default: the edited one)",
+                         options={"SKIP_SAVE"})
+
+    @classmethod
+    def poll(cls, context):
+        return context.scene is not None and is_script_text(text_of(context, ""))
+
+    execute = SCRIPT_ANIM_OT_run_text.execute
+
+
+def _text_menu(self, context):
+    self.layout.separator()
+    self.layout.operator(SCRIPT_ANIM_OT_run_script_text.bl_idname,
+                         text="Run as Script Program", icon="TIME")
+
+
 classes = (SCRIPT_ANIM_OT_run_text, SCRIPT_ANIM_OT_rewind, SCRIPT_ANIM_OT_stop,
-           SCRIPT_ANIM_OT_reset, SCRIPT_ANIM_OT_log_to_text)
+           SCRIPT_ANIM_OT_reset, SCRIPT_ANIM_OT_log_to_text, SCRIPT_ANIM_OT_run_script_text)
+_KEYMAPS = []
+
+
+def register():
+    bpy.types.TEXT_MT_text.append(_text_menu)
+    kc = bpy.context.window_manager.keyconfigs.addon
+    if kc is None:            # background mode: no key configurations
+        return
+    # Alt P, Blender's Run Script key: on a Script text this operator runs it as
+    # Script; on any other text its poll fails and Blender's own runs the Python
+    km = kc.keymaps.new(name="Text", space_type="TEXT_EDITOR")
+    kmi = km.keymap_items.new(SCRIPT_ANIM_OT_run_script_text.bl_idname, "P", "PRESS",
+                              alt=True)
+    _KEYMAPS.append((km, kmi))
+
+
+def unregister():
+    for km, kmi in _KEYMAPS:
+        try:
+            km.keymap_items.remove(kmi)
+        except (ReferenceError, RuntimeError):
+            pass
+    _KEYMAPS.clear()
+    bpy.types.TEXT_MT_text.remove(_text_menu)

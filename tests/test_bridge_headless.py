@@ -28,6 +28,8 @@ def _preamble(code):
         textwrap.dedent(code)
 
 
+pytestmark = pytest.mark.bpy   # every test renders in a bpy subprocess
+
 PROGRAM = """
 ldobj("arm");
 ldobj("ball");

@@ -13,6 +13,7 @@ from script_addon.builtins.registry import BUILTINS
 from script_addon.devices import (NullDevice, RegisDevice, VS100Device, close_display,
                                   device_kind, open_device)
 from script_addon.errors import ScriptRuntimeError
+from script_addon.devices.regis import SETUP
 from script_addon.view.pipeline import Viewing
 from test_view_support import FakeRuntime, FakeWorld, cube
 
@@ -65,9 +66,14 @@ def test_open_device_kinds(tmp_path):
     assert out and out[0].startswith("\x1bP0p")
 
 
-def test_open_regis_into_missing_folder_is_a_script_error(tmp_path):
-    with pytest.raises(ScriptRuntimeError, match="cannot open"):
-        open_device("regis", str(tmp_path / "no" / "such" / "f.rgs"))
+def test_open_regis_makes_missing_folders_as_vs100_does(tmp_path):
+    dev = open_device("regis", str(tmp_path / "no" / "such" / "f.rgs"))
+    dev.line(0, 0, 1, 1)
+    dev.close()
+    assert (tmp_path / "no" / "such" / "f.rgs").read_text().startswith("\x1bP0p")
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(ScriptRuntimeError, match="cannot open"):   # a file in the way
+        open_device("regis", str(tmp_path / "file" / "f.rgs"))
 
 
 # ------------------------------------------------------------- built-ins
@@ -121,7 +127,8 @@ def test_demo_display_sequence_to_a_regis_file(tmp_path):
     assert rt.display is None
     frames = rr.read_frames(out.read_text())
     assert [len(f.lines) for f in frames] == [25, 25, 25]
-    assert out.read_text().count("\n") == 3
+    text = out.read_text()
+    assert text.count("\n") == 4 and text.startswith(SETUP)    # setup, 3 frames
 
 
 def test_displayobj_unknown_name_and_no_world():
@@ -154,7 +161,7 @@ def test_live_regis_goes_through_rt_write():
     D.initdisplay(rt)
     D.displayline(rt, 0, 0, 640, 480)
     D.flushdisplay(rt)
-    assert rt.out == ["\x1bP0pS(E)P[64,479]V[703,0]\x1b\\\n"]
+    assert rt.out == [SETUP, "\x1bP0pS(E)W(I3)P[64,479]V[703,0]\n\x1b\\"]
 
 
 def test_initdisplay_twice_clears_and_keeps_the_device(tmp_path):

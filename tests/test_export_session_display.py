@@ -6,9 +6,11 @@ from pathlib import Path
 
 import pytest
 
-bpy = pytest.importorskip("bpy")
+import bpy
 
 from script_addon.runtime.interp import Runtime  # noqa: E402
+
+pytestmark = pytest.mark.bpy
 
 DATA = Path(__file__).resolve().parent / "data"
 
@@ -52,7 +54,8 @@ def terminal_frames(tmp_path, display, output, frames):
 
 
 def regis_frames(path):
-    return path.read_text(encoding="ascii").split("\n")[:-1]
+    from script_addon.devices.replay import split_frames
+    return split_frames(path.read_text(encoding="ascii"))
 
 
 def test_regis_frames_written_once_in_timeline_order(run, tmp_path):

@@ -17,6 +17,8 @@ from test_bridge_util import DATA
 from test_fcurve_util import keyframes, tick
 from test_fcurve_util import run as _run
 
+pytestmark = pytest.mark.bpy
+
 
 def run(source):
     return _run(source, options={"path": [str(DATA)]})
@@ -51,8 +53,8 @@ def test_a_key_at_track_time_k_sits_at_frame_start_plus_k(addon, start):
     # between keys too, the F-curve at a frame is what the program reads there
     scene.frame_set(start + 7)
     assert arm.location.x == pytest.approx(px.curve(0).evaluate(start + 7))
-    assert tools.key_at(px, start + 5) == 5.0 and tools.key_at(px, start) == 0.0
-    assert tools.key_at(px, 5) is None or start == 5
+    assert px.frame_of(5.0) == start + 5 and px.frame_of(0.0) == start
+    assert px.key_of(start + 5) == 5.0 and px.key_of(start) == 0.0
 
 
 def test_editing_a_key_moves_it_in_track_time(addon, tmp_path):

@@ -18,7 +18,7 @@ from script_addon.tracks.vectorized import bezier_handles
 from test_fcurve_util import GraphEditor, keyframes, run, tick
 
 #: key k sits at frame k: the scene starts at 0 (conftest.keys_are_frames)
-pytestmark = pytest.mark.usefixtures("keys_are_frames")
+pytestmark = [pytest.mark.bpy, pytest.mark.usefixtures("keys_are_frames")]
 
 PROGRAM = """
 track px;

@@ -28,6 +28,8 @@ from test_bridge_util import DATA, run_program
 
 SAMPLES = ROOT / "samples"
 
+pytestmark = pytest.mark.bpy
+
 COMMON = """
 real count, phase, seen, i;
 track trk;

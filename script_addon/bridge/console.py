@@ -26,6 +26,10 @@ the first one in the text, and a second ``play`` in the same entry waits
 for the first one's tree to stop, as in a program. Scrubbing keeps it.
 Output of frames that were already shown is not printed again, except for
 what the entry itself does.
+
+Owns the Console language module and its pending lines; the state is the
+session's (it still calls private Session methods for its checkpoint: the
+session takes that over in issue 17's second step).
 """
 
 from __future__ import annotations
@@ -34,6 +38,7 @@ import sys
 
 import bpy
 
+from ..builtins.registry import BUILTINS
 from ..errors import ScriptError
 from ..lang.parser import Incomplete, parse
 from . import camera as _camera
@@ -234,7 +239,6 @@ def candidates(sess, prefix):
         names |= set(sess.rt.builtins.names())
         names |= set(sess.rt.symbols.globals) | set(sess.rt.symbols.procs)
     else:
-        from ..builtins.registry import BUILTINS
         names |= set(BUILTINS.names())
     return sorted(n for n in names if n.startswith(prefix))
 

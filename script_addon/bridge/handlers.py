@@ -1,25 +1,64 @@
-"""Application handlers: the timeline drives the event tree; bindings reload.
+"""Application handlers: every ``bpy.app.handlers`` entry of the add-on, in one place.
 
-``frame_change_pre`` seeks every session bound to the scene to the new frame
-before Blender evaluates it (so renders see the scripts' state).
-``load_post`` forgets the sessions of the previous file and resumes the
-bindings saved in the new one, under the trust rules of SPEC §11: a program
-that runs because a file was opened is trusted only if Blender's Auto Run
-Python Scripts allows that file; a resumed binding keeps its ``frame0``.
-``undo_post`` / ``redo_post`` make every session find its objects again
-(undo replaces Blender's data, so cached references must not be used).
-All are ``@persistent`` and are added once; none raises into Blender.
+Owns which Blender events the add-on listens to and, when one event has
+several jobs, the order they run in. The jobs themselves live with the state
+they change (sessions, the mirror, controls, F-curve tracks); this module
+only dispatches. No other module adds an application handler
+(tests/test_architecture.py checks).
+
+``frame_change_pre``
+    seeks every session bound to the scene to the new frame before Blender
+    evaluates it (so renders see the scripts' state).
+``frame_change_post``
+    samples the locators (``bridge/ui_state``), holds the timeline of a
+    session that waits for the user (``bridge/ui_waits``) and redraws the
+    panels.
+``depsgraph_update_post``
+    1. locators that moved are recorded as control changes (and the panels
+       redraw, as they do when an Action changed: its program's log and
+       events are computed again);
+    2. a Graph Editor edit (an update of an Action or a Scene, once no modal
+       transform runs) is taken into the running tracks
+       (``fcurve_tracks.refresh_session``).
+``undo_post`` / ``redo_post``
+    undo replaces Blender's data, so in this order:
+    0. the sessions become those the scenes' bindings name (an undone Run is
+       forgotten, an undone Reset runs again, an undone Stop is taken back);
+    1. every session finds its objects again (the mirror) at the frame the
+       undo gave back;
+    2. the controls take the stored values back (``ui_state``);
+    3. the tracks read their F-curves again, and changed ones rewind the
+       session (this seeks, so it comes after 1 and 2).
+``load_post``
+    forgets the sessions of the previous file and resumes the bindings saved
+    in the new one, under the trust rules of SPEC §11: a program that runs
+    because a file was opened is trusted only if Blender's Auto Run Python
+    Scripts allows that file; a resumed binding keeps its ``frame0``.
+``render_write``
+    tells the listeners :func:`on_frames_written` adds (``--render``'s
+    progress bar, ``bridge/headless``) that a frame was written.
+
+All are ``@persistent`` and added once (:func:`register`), removed on
+unregister; none raises into Blender: each job of a handler runs on its own,
+and a failure is printed (repeated failures of the track refresh once).
 """
 
 from __future__ import annotations
 
 import fnmatch
 import os
+from contextlib import contextmanager
 
 import bpy
 from bpy.app.handlers import persistent
 
-from . import add_handler, remove_handler, session as S
+from ..runtime.fileaccess import inside
+from . import (add_handler, fcurve_tracks as FT, remove_handler, session as S, ui_state,
+               ui_waits)
+
+
+# --------------------------------------------------------------------------
+# Frame changes
 
 
 @persistent
@@ -31,6 +70,147 @@ def on_frame_change(scene, depsgraph=None):
             if not sess.paused:
                 sess.paused = True
                 print(f"Script: internal error while seeking: {type(e).__name__}: {e}")
+
+
+@persistent
+def on_frame_change_post(scene, depsgraph=None):
+    try:
+        ui_state.check_locators(scene)
+        for sess in S.sessions_of(scene):
+            if sess.waiting is not None:
+                ui_waits.hold_timeline(sess)
+        ui_state.tag_redraw()
+    except Exception as e:  # noqa: BLE001 - never raise into Blender
+        print(f"Script: internal error in the panel update: {type(e).__name__}: {e}")
+
+
+# --------------------------------------------------------------------------
+# Depsgraph updates
+
+
+_reported = set()
+
+
+def _report_tracks(exc):
+    text = f"{type(exc).__name__}: {exc}"
+    if text not in _reported:
+        _reported.add(text)
+        print(f"Script: internal error while reading tracks: {text}")
+
+
+def _animation_changed(depsgraph):
+    """Did an Action change (a Graph Editor edit of a track)?"""
+    return depsgraph is not None and any(isinstance(u.id, bpy.types.Action)
+                                         for u in depsgraph.updates)
+
+
+def _touches_animation(depsgraph):
+    for update in depsgraph.updates:
+        if isinstance(update.id, (bpy.types.Action, bpy.types.Scene)):
+            return True
+    return False
+
+
+@persistent
+def on_depsgraph_update(scene, depsgraph=None):
+    try:
+        moved = ui_state.check_locators(scene)
+        # a Graph Editor edit recomputes the program: its log and events redraw
+        if moved or (_animation_changed(depsgraph) and S.sessions_of(scene)):
+            ui_state.tag_redraw()
+    except Exception as e:  # noqa: BLE001 - never raise into Blender
+        print(f"Script: internal error while reading locators: {type(e).__name__}: {e}")
+    try:
+        if depsgraph is not None and not _touches_animation(depsgraph):
+            return
+        if FT.transforming():
+            return
+        for sess in S.sessions_of(scene):
+            FT.refresh_session(sess, reseek=True)
+    except Exception as exc:  # noqa: BLE001 - never raise into Blender
+        _report_tracks(exc)
+
+
+# --------------------------------------------------------------------------
+# Undo and redo
+
+
+def reconcile_bindings():
+    """After an undo or redo, make the sessions those the scenes' bindings say:
+    a session whose binding the undo took away (the undo of its Run) is
+    forgotten, its objects are Blender's undo's business; a binding with no
+    session (the undo of a Reset) runs again."""
+    for key, sess in list(S.SESSIONS.items()):
+        scene = sess.scene
+        data = scene.get(S.PROP_SESSIONS) if scene is not None else None
+        if sess.checkpoints and (not data or key not in data):
+            if sess.rt is not None:
+                sess.rt.roots.clear()
+            S.SESSIONS.pop(key, None)
+    for key, sess in list(S.SESSIONS.items()):
+        _reconcile_stop(sess)
+    try:                      # the user ran it from the UI: the UI's trust
+        trusted = bool(ui_state.preferences().trusted)
+    except Exception:  # noqa: BLE001 - settings not registered: trusted, as the UI
+        trusted = True
+    resume_bindings(trusted=trusted, missing_only=True)
+
+
+def _reconcile_stop(sess):
+    """The Stop request as the binding says: an undone Stop is taken back (the
+    frames after it are computed again), a redone one is made again."""
+    scene = sess.scene
+    data = scene.get(S.PROP_SESSIONS) if scene is not None else None
+    if sess.rt is None or not data or sess.key not in data:
+        return
+    stopped = dict(data[sess.key]).get("stopped")
+    if sess.rt.interrupted and stopped is None:
+        sess.rt.interrupted = False
+        sess.rt._interrupts = 0
+        sess.invalidate(sess.stop_cycle or 0)
+        sess.stop_cycle = None
+    elif not sess.rt.interrupted and stopped is not None:
+        sess.rt.interrupt()
+        sess.stop_cycle = int(stopped)
+        sess.invalidate(sess.stop_cycle)
+
+
+def _refresh_objects():
+    for sess in list(S.SESSIONS.values()):
+        try:
+            if sess.mirror is not None and sess.world is not None:
+                sess.mirror.refresh()
+                scene = sess.scene
+                if scene is not None:         # the frame the undo gave back
+                    sess.seek(scene.frame_current, sync=False)
+                sess.mirror.sync(sess.world, full=True)
+                sess.mirror.prune()
+        except Exception as e:  # noqa: BLE001 - never raise into Blender
+            print(f"Script: cannot refresh '{sess.key}' after undo: {type(e).__name__}: {e}")
+
+
+@persistent
+def on_undo(*_args):
+    """Undo and redo: bindings, objects, then controls, then tracks (see the
+    module docstring)."""
+    try:
+        reconcile_bindings()
+    except Exception as e:  # noqa: BLE001 - never raise into Blender
+        print(f"Script: cannot restore the programs after undo: {type(e).__name__}: {e}")
+    _refresh_objects()
+    try:
+        ui_state.resync_controls()
+    except Exception as e:  # noqa: BLE001
+        print(f"Script: internal error while restoring controls: {type(e).__name__}: {e}")
+    try:
+        for sess in list(S.SESSIONS.values()):
+            FT.refresh_session(sess, reseek=True)
+    except Exception as exc:  # noqa: BLE001
+        _report_tracks(exc)
+
+
+# --------------------------------------------------------------------------
+# Loading a file
 
 
 def autoexec_allowed(filepath):
@@ -51,24 +231,37 @@ def autoexec_allowed(filepath):
     return True
 
 
-def _run_settings(scene, info):
+def _run_settings(scene, info, trusted=True):
     """The scene's and preferences' run settings, with the binding's own
-    data search path first (trust is decided by the caller)."""
+    data search path first (trust is decided by the caller). The saved path
+    and the scene's output come from the file: for an untrusted file, only
+    the saved folders inside the file's own folder are kept (SPEC §11)."""
     try:
-        from . import ui_state
         kw = dict(ui_state.run_settings(scene))
     except Exception:  # noqa: BLE001 - settings not registered: the defaults
         kw = {}
     options = dict(kw.get("options") or {})
     saved = [p for p in str(info.get("search_path") or "").split(os.pathsep) if p]
+    if not trusted:
+        home = os.path.dirname(os.path.abspath(bpy.data.filepath)) if bpy.data.filepath \
+            else None
+        kept = [p for p in saved if home and inside(p, home)]
+        if kept != saved:
+            # the binding keeps what the file said, for when the file is trusted
+            options["saved_search_path"] = str(info.get("search_path") or "")
+            print(f"Script: this file is not trusted (Auto Run Python Scripts is off): "
+                  f"its data folders outside the file's folder are not searched: "
+                  f"{', '.join(p for p in saved if p not in kept)}")
+        saved = kept
     options["path"] = saved + [p for p in options.get("path") or () if p not in saved]
     kw["options"] = options
     kw.pop("trusted", None)
     return kw
 
 
-def resume_bindings(trusted=None):
-    """Re-run the programs saved in the open file's scenes."""
+def resume_bindings(trusted=None, missing_only=False):
+    """Re-run the programs saved in the open file's scenes (``missing_only``:
+    only those no session runs, after an undo)."""
     if trusted is None:
         trusted = autoexec_allowed(bpy.data.filepath)
     resumed = []
@@ -77,11 +270,13 @@ def resume_bindings(trusted=None):
         if not data:
             continue
         for key, info in dict(data).items():
+            if missing_only and key in S.SESSIONS:
+                continue
             info = dict(info)
             text = bpy.data.texts.get(info.get("text", "")) if info.get("text") else None
             frame0 = info.get("frame0")
             frame0 = int(frame0) if isinstance(frame0, (int, float)) else None
-            kw = _run_settings(scene, info)
+            kw = _run_settings(scene, info, trusted)
             kw.update(trusted=trusted, frame0=frame0)
             try:
                 if text is not None:
@@ -107,28 +302,54 @@ def on_load_post(*_args):
         print(f"Script: cannot resume the programs of this file: {type(e).__name__}: {e}")
 
 
+# --------------------------------------------------------------------------
+# Rendering
+
+_render_listeners = []
+
+
 @persistent
-def on_undo(*_args):
-    for sess in list(S.SESSIONS.values()):
+def on_render_write(*_args):
+    for listener in list(_render_listeners):
         try:
-            if sess.mirror is not None and sess.world is not None:
-                sess.mirror.refresh()
-                sess.mirror.sync(sess.world, full=True)
-                sess.mirror.prune()
+            listener()
         except Exception as e:  # noqa: BLE001 - never raise into Blender
-            print(f"Script: cannot refresh '{sess.key}' after undo: {type(e).__name__}: {e}")
+            print(f"Script: internal error after a frame was written: "
+                  f"{type(e).__name__}: {e}")
+
+
+@contextmanager
+def on_frames_written(listener):
+    """Within the block, ``listener()`` is called after each rendered frame
+    is written (the handler itself is registered with the others)."""
+    _render_listeners.append(listener)
+    try:
+        yield
+    finally:
+        if listener in _render_listeners:
+            _render_listeners.remove(listener)
+
+
+# --------------------------------------------------------------------------
+# Registration: (kind, handler) in the order they are added
+
+HANDLERS = (
+    ("frame_change_pre", on_frame_change),
+    ("frame_change_post", on_frame_change_post),
+    ("depsgraph_update_post", on_depsgraph_update),
+    ("load_post", on_load_post),
+    ("undo_post", on_undo),
+    ("redo_post", on_undo),
+    ("render_write", on_render_write),
+)
 
 
 def register():
-    add_handler("frame_change_pre", on_frame_change)
-    add_handler("load_post", on_load_post)
-    add_handler("undo_post", on_undo)
-    add_handler("redo_post", on_undo)
+    for kind, handler in HANDLERS:
+        add_handler(kind, handler)
 
 
 def unregister():
-    remove_handler("frame_change_pre", on_frame_change)
-    remove_handler("load_post", on_load_post)
-    remove_handler("undo_post", on_undo)
-    remove_handler("redo_post", on_undo)
+    for kind, handler in reversed(HANDLERS):
+        remove_handler(kind, handler)
     S.clear()

@@ -48,6 +48,9 @@ file written with ``--display regis --output F`` equals the terminal's.
 
 Exit status as the terminal interpreter: 0 success, 1 Script error (or a
 failed render), 2 usage error.
+
+Owns the ``--render`` mode only. It reads the option values through
+:mod:`script_addon.options` and must not import ``cli`` (cli dispatches here).
 """
 
 from __future__ import annotations
@@ -57,10 +60,15 @@ import math
 import os
 
 import bpy
+import numpy as np
 from mathutils import Vector
 
+from .. import bridge
 from ..errors import ScriptError, UsageError
+from ..options import parse_frames, run_options
+from ..runtime.progress import TerminalBar
 from . import session as S
+from .handlers import on_frames_written
 from .mirror import PROP_NAME
 
 DEFAULT_ENGINE = "BLENDER_WORKBENCH"
@@ -72,7 +80,6 @@ RENDER_LOOKAHEAD = 10000       # cycles run ahead to find the end of a program
 def frame_range(args, scene, sess=None):
     """(A, B) from ``--frames``, else the program's frames (``sess`` run
     ahead to its end), else the scene range; raises UsageError."""
-    from ..cli import parse_frames
     first, last = parse_frames(args.frames)
     if first is None and last is None:
         length = sess.run_ahead(RENDER_LOOKAHEAD) if sess is not None else None
@@ -139,7 +146,6 @@ def scene_bounds(sess, a, b):
     lo = [math.inf] * 3
     hi = [-math.inf] * 3
     world = sess.world
-    import numpy as np
     for f in range(a, b + 1):
         if not sess.seek(f, sync=False):
             return None
@@ -201,11 +207,21 @@ def _save_program_text(sess, scene):
     scene[S.PROP_SESSIONS] = data
 
 
-def render_main(args, stdout, stderr):
-    """The ``--render`` mode of the terminal interpreter; returns the exit status."""
-    from .. import bridge
-    from ..cli import parse_sets
+def _script_error(sess, stderr, report):
+    """The session's Script error: the session has printed it once already
+    (its ``echo_err`` is ``stderr``); with a ``report`` dict (a farm chunk,
+    script_addon/farm/worker.py) also record its text and the frame whose
+    cycle raised it (None: the program's top level). Returns 1."""
+    if report is not None:
+        report.update(error=sess.error.format(), frame=sess.error_frame)
+    return 1
 
+
+def render_main(args, stdout, stderr, report=None):
+    """The ``--render`` mode of the terminal interpreter; returns the exit
+    status. A farm chunk passes ``report`` (see :func:`_script_error`) and
+    sets ``args.span_end``, the last frame of the whole farm range, so that
+    every chunk frames the same camera as one process would."""
     if len(args.files) != 1 or args.files[0] == "-":
         raise UsageError("--render takes exactly one program file")
     path = os.path.abspath(args.files[0])
@@ -214,18 +230,14 @@ def render_main(args, stdout, stderr):
     out_dir = os.path.abspath(args.render)
     engine = args.engine or DEFAULT_ENGINE
 
-    bpy.ops.wm.read_factory_settings(use_empty=True)
+    # the factory startup file, not factory settings: those would reset the
+    # preferences, whose extension repositories hold this add-on
+    bpy.ops.wm.read_homefile(use_empty=True, use_factory_startup=True)
     scene = bpy.context.scene
     setup_scene(scene, engine)
     frame_range(args, scene)              # usage errors before anything runs
     os.makedirs(out_dir, exist_ok=True)
-    options = {
-        "display": args.display or os.environ.get("SCRIPT_DISPLAY") or "none",
-        "output": args.output,
-        "set": parse_sets(args.set),
-        "path": list(args.path),
-        "builtins": list(args.builtins),
-    }
+    options = {**run_options(args), "builtins": list(args.builtins)}
     # inside Blender (``blender -b -c script FILE.s --render DIR``) the
     # extension has registered the bridge already
     own = not bridge.is_registered()
@@ -236,19 +248,29 @@ def render_main(args, stdout, stderr):
         sess = S.run_file(path, scene, trusted=not args.untrusted, options=options,
                           budget=args.budget, echo=stdout.write, echo_err=stderr.write)
         if sess.error is not None:
-            return 1
+            return _script_error(sess, stderr, report)
         a, b = frame_range(args, scene, sess)
         if sess.error is not None:
-            return 1
+            return _script_error(sess, stderr, report)
         stdout.flush()                    # the program's output before Blender's log
         if scene.camera is None:
-            span = (scene.frame_start, max(scene.frame_end, b))
+            span = (scene.frame_start,
+                    max(scene.frame_end, b, getattr(args, "span_end", None) or b))
             bounds = scene_bounds(sess, *span)
             if sess.error is not None:
-                return 1
+                return _script_error(sess, stderr, report)
             framing_camera(scene, bounds)
         frames = record_motion(sess, scene, a, b)
         if frames is None:
+            return _script_error(sess, stderr, report)
+        if sess.waiting is not None:      # nobody can answer a wait here
+            w = sess.waiting
+            w.message = (f"the program waits for '{w.name}' at frame {sess.frame0 + w.cycle}, "
+                         "which a render cannot answer (sample the control instead: "
+                         "its value comes from --set)")
+            stderr.write(w.format() + "\n")
+            if report is not None:
+                report.update(error=w.format(), frame=sess.frame0 + w.cycle)
             return 1
         motion = {"format": "script-motion", "version": 1, "program": path,
                   "fps": scene.render.fps, "frame_start": a, "frame_end": b,
@@ -258,15 +280,25 @@ def render_main(args, stdout, stderr):
         saved_range = scene.frame_start, scene.frame_end
         scene.render.filepath = os.path.join(out_dir, "frame_####")
         scene.frame_start, scene.frame_end = a, b
+        bar = TerminalBar("script: rendering", b - a + 1, stderr)
+        done = []
+
+        def rendered():
+            done.append(1)
+            bar.step(len(done))
+
         try:
-            bpy.ops.render.render(animation=True)
+            with on_frames_written(rendered):
+                bpy.ops.render.render(animation=True)
         except RuntimeError as e:
+            bar.end()
             stderr.write(f"script: render failed: {e}\n")
             return 1
         finally:
+            bar.end()
             scene.frame_start, scene.frame_end = saved_range
         if sess.error is not None:
-            return 1
+            return _script_error(sess, stderr, report)
         # a render of the whole program ends: the statements after its last
         # play have run (once); a display left open is closed, as at the end
         # of the terminal interpreter
@@ -281,6 +313,8 @@ def render_main(args, stdout, stderr):
         return 0
     except ScriptError as e:
         stderr.write(e.format() + "\n")
+        if report is not None:
+            report.update(error=e.format(), frame=None)
         return 1
     finally:
         if own:

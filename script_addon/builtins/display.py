@@ -10,6 +10,9 @@ While ``rt.options["mute_display"]`` is true (a bool, or a callable asked at
 each call), every display built-in does nothing and cannot fail: Blender
 sessions set it while they re-run cycles whose frames were already written
 (seeking backward), as they mute ``print`` then.
+
+``flushdisplay`` draws the program's screen areas (builtins/areas.py) over
+the frame before sending it, laid out on the 640 x 480 display.
 """
 
 from __future__ import annotations
@@ -17,9 +20,12 @@ from __future__ import annotations
 import math
 
 from ..devices import close_display, open_display
+from ..devices.base import DISPLAY_HEIGHT, DISPLAY_WIDTH
 from ..errors import ScriptRuntimeError
+from ..interface.layout import layout
+from ..interface.strokes import layout_lines
 from ..view.pipeline import view_of
-from ..view.wireframe import wireframe_segments
+from ..view.wireframe import wireframe_colored
 from .registry import builtin
 
 G = "display"
@@ -65,8 +71,22 @@ def cleardisplay(rt):
 def flushdisplay(rt):
     if _muted(rt):
         return 0.0
-    _device(rt, "flushdisplay").flush()
+    dev = _device(rt, "flushdisplay")
+    _draw_areas(rt, dev)
+    dev.flush()
     return 0.0
+
+
+def _draw_areas(rt, dev):
+    """Draw the program's screen areas (menus, dials, bars, plots, the prompt:
+    builtins/areas.py) over the frame, as the thesis's terminals showed them:
+    in white, unless an area has a colour of its own."""
+    ui = getattr(rt, "ui", None)
+    board = getattr(ui, "board", None)
+    if board:
+        view = ui.board_view()
+        segs, colors = layout_lines(layout(view, DISPLAY_WIDTH, DISPLAY_HEIGHT))
+        dev.lines(segs, colors)
 
 
 @builtin("closedisplay", "", "Write any frame not yet flushed and close the "
@@ -99,6 +119,6 @@ def displayobj(rt, name):
     world = getattr(rt, "world", None)
     if world is None:
         raise ScriptRuntimeError(f"displayobj: no object named {name!r}")
-    segs = wireframe_segments(view_of(rt), world.geometry(name))
-    dev.lines(segs)
+    segs, colors = wireframe_colored(view_of(rt), world.geometry(name))
+    dev.lines(segs, colors)
     return 0.0

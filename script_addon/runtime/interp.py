@@ -5,6 +5,10 @@ that compiled code runs in (``G``), the compile-time symbols, the built-in
 table bound to this session, the event trees being played, the object world,
 the viewing state and the display device. The terminal interpreter, the
 interactive prompt and the Blender bridge each drive one.
+
+Owns a session's namespace, its compile/run/play and its errors' positions;
+it imports no ``bpy``. The spellings of generated names come from
+``lang/names.py``.
 """
 
 from __future__ import annotations
@@ -21,10 +25,13 @@ from pathlib import Path
 from .. import builtins as _builtins_pkg  # noqa: F401  (registers the built-ins)
 from ..builtins.registry import BUILTINS
 from ..errors import ScriptError, ScriptRuntimeError, ScriptTimeout, line_of
+from ..lang import names
 from ..lang.compiler import Compiler, stack_depth
 from ..lang.parser import parse
-from ..lang.symbols import CONSTANTS, DEFAULTS, Symbols
-from . import events
+from ..lang.symbols import CONSTANTS, Symbols
+from ..devices import output_root
+from . import data, events
+from .fileaccess import FileAccess
 from .timeline import TopLevel
 from .userlib import USER_BUILTINS, load_user_builtins
 from .watchdog import Watchdog
@@ -101,6 +108,7 @@ class Runtime:
         self.compiler = Compiler(self.symbols, self.builtins)
         self.sources = {}            # filename -> source text (for carets)
         self.descriptions = {}       # (filename, line, col) -> "sqrt()"
+        self.subscripts = {}         # (filename, line, col) -> an array index's names
         self.watchdog = Watchdog()
         self.tops = []               # Blender: top levels bound to the timeline
         self.suspend_plays = False   # Blender: a play suspends the top level
@@ -111,6 +119,13 @@ class Runtime:
         self.display = None
         self.track_factory = None
         self._pending_input = []
+        self.files = FileAccess(self)
+        # the data finder: ``rt.find_data(name, ext)`` is the path of data file
+        # ``name``, under the file rules of .fileaccess (a host may wrap it,
+        # keeping its ``check_read``)
+        self.find_data = self.files
+        if self.options.get("output_granted"):
+            self.files.grant_write(output_root(self.options))
         self.G = {"__builtins__": {}}
         self._bind_helpers()
         for b in self.builtins:
@@ -123,9 +138,10 @@ class Runtime:
                  _S_fmod=_fmod, _S_pow=_pow, _S_arm=self._arm,
                  _S_start=events.start, _S_stop=events.stop, _S_play=self._play,
                  _S_kill=events.Instance.kill)
+        G.update(data.HELPERS)
 
     def _bind(self, b):
-        self.G["b_" + b.name] = types.MethodType(b.fn, self) if b.rt else b.fn
+        self.G[names.builtin(b.name)] = types.MethodType(b.fn, self) if b.rt else b.fn
 
     def add_builtin(self, b):
         """Add a session-only built-in (user Python built-ins, the UI layer)."""
@@ -216,29 +232,11 @@ class Runtime:
                 dirs.append(Path(p))
         return dirs
 
-    def find_data(self, name, ext=""):
-        """Path of data file ``name`` (``ext`` added when it has no suffix)."""
-        candidates = [name]
-        if ext and not Path(name).suffix:
-            candidates = [name + ext, name]
-        for cand in candidates:
-            p = Path(cand)
-            if p.is_absolute():
-                if p.is_file():
-                    return p
-                continue
-            for d in self.search_dirs() + [Path.cwd()]:
-                q = d / p
-                if q.is_file():
-                    return q
-        where = ", ".join(str(d) for d in self.search_dirs()) or str(Path.cwd())
-        raise ScriptRuntimeError(f"data file '{candidates[0]}' not found (searched {where})")
-
     @property
     def globals(self):
         """Script globals by Script name."""
         G = self.G
-        return {n: G.get("v_" + n) for n in self.symbols.globals}
+        return {n: G.get(names.var(n)) for n in self.symbols.globals}
 
     # ------------------------------------------------------------- running
     def compile(self, text, filename="<input>", line_offset=0):
@@ -288,9 +286,11 @@ class Runtime:
         for name, t in unit.new_globals.items():
             key = "v_" + name
             if key not in G:
-                G[key] = self.new_track(name) if t == "track" else DEFAULTS[t]
+                G[key] = data.initial_value(t, name, self.new_track)
         for (line, col), desc in unit.descriptions.items():
             self.descriptions[(unit.filename, line, col)] = desc
+        for (line, col), info in unit.subscripts.items():
+            self.subscripts[(unit.filename, line, col)] = info
         exec(unit.code, G)               # defines f_*, _S_act_*, _S_new_*, _S_unit
         for layout in unit.scripts:
             G["s_" + layout.name] = events.ScriptDef(
@@ -325,7 +325,6 @@ class Runtime:
         depth = stack_depth()
         # the limit is relative to where Script code starts, so it holds as set
         sys.setrecursionlimit(depth + self.recursion_limit + 200)
-        self._rec_base = depth
         try:
             return fn(*args)
         except ScriptTimeout as e:
@@ -380,13 +379,6 @@ class Runtime:
             restore()
         return count
 
-    def cycle(self, root):
-        """One guarded activation cycle of ``root`` (Blender's frame handler)."""
-        def one():
-            self.watchdog.arm(self.budget)
-            events.activate(root)
-        self.call_guarded(one)
-
     def _install_signals(self):
         import threading
         if threading.current_thread() is not threading.main_thread() or \
@@ -435,10 +427,11 @@ class Runtime:
 
     def _context(self, frames):
         for frame, code, _ in reversed(frames):
-            if code.co_name.startswith("_S_act_"):
-                t = frame.f_locals.get("v_t")
+            script = names.script_of_activation(code.co_name)
+            if script is not None:
+                t = frame.f_locals.get(names.var("t"))
                 tt = f", t={t:g}" if isinstance(t, float) else ""
-                return f"in script {code.co_name[7:]}{tt}"
+                return f"in script {script}{tt}"
         return None
 
     def _locate(self, err, exc):
@@ -455,15 +448,25 @@ class Runtime:
     def _translate(self, e):
         frames = self._script_frames(e.__traceback__)
         desc = ""
+        index = None
         if frames:
-            _, code, lasti = frames[-1]
+            frame, code, lasti = frames[-1]
             line, col = self._position(code, lasti)
             desc = self.descriptions.get((code.co_filename, line, col), "")
+            index = self.subscripts.get((code.co_filename, line, col))
         where = f" in {desc}" if desc else ""
         if isinstance(e, ScriptTimeout):
             self.watchdog.consume()
-            msg = (f"time budget of {self.budget:g} s exceeded: endless loop? "
-                   "(raise it with --budget)")
+            hint = self.options.get("budget_hint") or "raise it with --budget"
+            msg = f"time budget of {self.budget:g} s exceeded: endless loop? ({hint})"
+        elif isinstance(e, KeyError) and index is not None:
+            label, size, pyname = index
+            if size is None and pyname:
+                arr = frame.f_locals.get(pyname, self.G.get(pyname))
+                size = len(arr) if isinstance(arr, dict) else None
+            err = data.index_error(label, e.args[0] if e.args else None, size)
+            err.__cause__ = e
+            return self._locate(err, e)
         elif isinstance(e, ZeroDivisionError):
             msg = "division by zero"
         elif isinstance(e, ValueError):
@@ -487,7 +490,9 @@ class Runtime:
         """A deep copy of the program state: globals, the top levels bound to
         the timeline (where each stands, its play's event tree), the world."""
         user = {k: v for k, v in self.G.items() if k.startswith("v_")}
-        state = copy.deepcopy((user, self.tops, self.view))
+        memo = {}
+        self._prime(user, self.roots, memo)
+        state = copy.deepcopy((user, self.tops, self.view), memo)
         world = self._world.snapshot() if self._world is not None and \
             hasattr(self._world, "snapshot") else None
         return state, world
@@ -499,16 +504,29 @@ class Runtime:
         memo = {}
         for key, value in user.items():
             live = self.G.get(key)
-            if value is not live and hasattr(value, "assign") and hasattr(live, "assign"):
-                if live.marks() != value.marks() or live.nvalues != value.nvalues:
-                    live.assign(value)
-                memo[id(value)] = live
+            pairs = zip(data.tracks_in(value), data.tracks_in(live)) \
+                if value.__class__ is dict else [(value, live)]
+            for value, live in pairs:      # a track, or the tracks of a track array
+                if value is not live and hasattr(value, "assign") and hasattr(live, "assign"):
+                    if live.marks() != value.marks() or live.nvalues != value.nvalues:
+                        live.assign(value)
+                    memo[id(value)] = live
+        self._prime(user, [top.root for top in tops if top.root is not None], memo)
         user, tops, view = copy.deepcopy((user, tops, view), memo)
         self.G.update(user)
         self.tops = tops
         self.view = view
         if world is not None:
             self._world.restore(world)
+
+    @staticmethod
+    def _prime(user, roots, memo):
+        """Fast copies of the plain arrays of globals and script memories."""
+        values = list(user.values())
+        for root in roots:
+            for inst, _ in events.walk(root):
+                values.extend(inst.m)
+        data.prime_copies(values, memo)
 
     def close(self):
         """End of session: close the display device."""
