@@ -26,10 +26,11 @@ from __future__ import annotations
 
 import ast
 
+from . import names
 from . import nodes as N
 
-PC = "_S_pc"          # the block being run (a Python local of _S_unit)
-K = "_S_K"            # the continuation record (passed back to _S_play)
+PC = names.helper("pc")          # the block being run (a Python local of _S_unit)
+K = names.helper("K")            # the continuation record (passed back to _S_play)
 
 
 def has_play(s) -> bool:
@@ -109,7 +110,7 @@ class Lowering:
                 _loc(ast.Continue(), n)]
 
     def _arm(self, n):
-        call = ast.Call(func=_name("_S_arm"), args=[], keywords=[])
+        call = ast.Call(func=_name(names.helper("arm")), args=[], keywords=[])
         return _loc(ast.Expr(value=_loc(call, n)), n)
 
     def _needs(self, s):
@@ -136,8 +137,8 @@ class Lowering:
             args = comp._script_args(s, scope)
             after = self._new(s)
             self.plays += 1
-            call = ast.Call(func=_name("_S_play"),
-                            args=[_name(K), ast.Constant(after), _name("s_" + s.name)] + args,
+            call = ast.Call(func=_name(names.helper("play")),
+                            args=[_name(K), ast.Constant(after), _name(names.script(s.name))] + args,
                             keywords=[])
             self.emit([_loc(ast.Return(value=_loc(call, s)), s)])
             self.cur = after
@@ -209,7 +210,7 @@ class Lowering:
             loop = ast.While(test=ast.Constant(True),
                              body=self._dispatch(0, len(self.blocks)), orelse=[])
             body = head + [loop]
-        fn = ast.FunctionDef(name="_S_unit", args=ast.arguments(
+        fn = ast.FunctionDef(name=names.UNIT, args=ast.arguments(
             posonlyargs=[], args=[ast.arg(arg=K), ast.arg(arg=PC)], vararg=None,
             kwonlyargs=[],
             kw_defaults=[], kwarg=None, defaults=[]), body=body, decorator_list=[],
