@@ -172,6 +172,18 @@ play main();
     assert out == "12 1 1\n"
 
 
+def bound(*roots):
+    """Top levels bound to the timeline, each waiting for one of ``roots``
+    (as Blender keeps them, runtime/timeline.py)."""
+    from script_addon.runtime.timeline import TopLevel
+    tops = []
+    for root in roots:
+        top = TopLevel(None)
+        top.root = root
+        tops.append(top)
+    return tops
+
+
 def test_snapshots_copy_arrays_and_restore_them_exactly():
     _, rt = run('''
 real a[3];
@@ -181,7 +193,7 @@ script s(real b[];) { b[t % 3] = t; p[0].x = t; tkinsert(tr[1], t, t * 2); }
 ''')
     from script_addon.runtime import events
     root = events.start(None, rt.G["s_s"], rt.G["v_a"])
-    rt.roots = [root]
+    rt.tops = bound(root)
     for _ in range(4):
         events.activate(root)
     snap = rt.snapshot()
@@ -221,7 +233,7 @@ script boss() { on (t == 0) e[1] = start kid(); p[1].y = t; s[0] = sprintf("%g",
     from script_addon.runtime import events
     G = rt.G
     roots = [events.start(None, G["s_row"], G["v_m"][1.0]), events.start(None, G["s_boss"])]
-    rt.roots = roots
+    rt.tops = bound(*roots)
     for _ in range(3):
         for r in rt.roots:
             events.activate(r)

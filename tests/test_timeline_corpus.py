@@ -104,25 +104,36 @@ closedisplay();
 """
 
 
+def plain(v):
+    """A comparable copy of a Script value: numbers, strings, vectors,
+    events by script, t and dead, tracks as marks, arrays element by element."""
+    if v is None or isinstance(v, (float, str)):
+        return v
+    if isinstance(v, Instance):
+        return ("event", v.script.name, v.dead, v.t)
+    if isinstance(v, tuple):
+        return ("vector", tuple(plain(x) for x in v))
+    if isinstance(v, dict):
+        return ("array", tuple(sorted((repr(k), plain(x)) for k, x in v.items())))
+    if hasattr(v, "marks"):
+        return ("track", tuple((k, tuple(vals)) for k, vals in v.marks()))
+    return ("other", repr(v))
+
+
 def pure_state(rt, roots, output):
-    """Objects, globals (tracks as marks, events by script, t, dead), the
-    instances of ``roots`` with their t and memory, the output so far."""
+    """Objects, globals (tracks as marks, events by script, t, dead, arrays
+    and vectors by value), the instances of ``roots`` with their t and
+    memory, the output so far."""
     nodes = sorted((n.name, n.kind, n.parent.name if n.parent is not None else None,
                     n.loc, n.rot, n.scale, n.visible, n.color)
                    for n in rt.world.nodes())
-    glob = {}
-    for name, v in rt.globals.items():
-        if v is None or isinstance(v, (float, str)):
-            glob[name] = v
-        elif isinstance(v, Instance):
-            glob[name] = ("event", v.script.name, v.dead, v.t)
-        else:
-            glob[name] = ("track", tuple((k, tuple(vals)) for k, vals in v.marks()))
+    glob = {name: plain(v) for name, v in rt.globals.items()}
     insts = []
     for root in roots:
         insts.append(("root", root.script.name, root.dead, root.t))
         for inst, depth in walk(root):
-            mem = tuple(v for _, v in inst.variables() if isinstance(v, (float, str)))
+            mem = tuple(plain(v) for _, v in inst.variables()
+                        if not isinstance(v, Instance) and not hasattr(v, "marks"))
             insts.append((depth, inst.script.name, inst.t, mem))
     return nodes, glob, insts, output
 

@@ -145,7 +145,7 @@ def reconcile_bindings():
         data = scene.get(S.PROP_SESSIONS) if scene is not None else None
         if sess.checkpoints and (not data or key not in data):
             if sess.rt is not None:
-                sess.rt.roots.clear()
+                sess.rt.tops.clear()
             S.SESSIONS.pop(key, None)
     for key, sess in list(S.SESSIONS.items()):
         _reconcile_stop(sess)
