@@ -136,9 +136,9 @@ def test_graph_editor_derivative_views_agree_with_the_builtins(addon):
             if not first <= t <= last:
                 continue
             want = G[arrays[0]][float(i)]
-            assert vel.evaluate(t) == pytest.approx(want, rel=2e-3, abs=2e-3), (name, t)
+            assert vel.evaluate(track.frame_of(t)) == pytest.approx(want, rel=2e-3, abs=2e-3), (name, t)
             if arrays[1]:
-                assert acc.evaluate(t) == pytest.approx(G[arrays[1]][float(i)], rel=2e-3,
+                assert acc.evaluate(track.frame_of(t)) == pytest.approx(G[arrays[1]][float(i)], rel=2e-3,
                                                         abs=2e-3), (name, t)
         # and at the samples themselves, the exact numbers (to float32)
         pts = [tuple(k.co) for k in vel.keyframe_points]
@@ -147,7 +147,7 @@ def test_graph_editor_derivative_views_agree_with_the_builtins(addon):
                                                      dspline_value)
         fn = {"px": dspline_value, "py": dlinear_value, "pz": daccmotion_value}[name]
         for x, y in pts[1:-1:7]:
-            assert y == pytest.approx(fn(track, x), rel=1e-5, abs=1e-5), (name, x)
+            assert y == pytest.approx(fn(track, track.key_of(x)), rel=1e-5, abs=1e-5), (name, x)
 
 
 ARRAY_TRACKS = """
@@ -172,7 +172,7 @@ def test_a_graph_editor_edit_of_an_array_track_is_kept_by_every_checkpoint(addon
     scene.frame_set(scene.frame_start + 100)
     assert sorted(sess.checkpoints) == [0, 20, 40, 60, 80, 100]
     fc = tr1.curve(0)
-    fc.keyframe_points[7].co = (70.0, 3.0)                # key 70 of tr[1]
+    fc.keyframe_points[7].co = (tr1.frame_of(70.0), 3.0)  # key 70 of tr[1]
     fc.update()
     tick()
     edited = tr1.marks()

@@ -208,10 +208,13 @@ def _save_program_text(sess, scene):
 
 
 def _script_error(sess, stderr, report):
-    """The session's Script error: the session has printed it once already
-    (its ``echo_err`` is ``stderr``); with a ``report`` dict (a farm chunk,
+    """Print the session's Script error to ``stderr``, unless the session
+    printed it there itself (``--render`` runs it with ``echo_err``: the
+    error appears once); with a ``report`` dict (a farm chunk,
     script_addon/farm/worker.py) also record its text and the frame whose
     cycle raised it (None: the program's top level). Returns 1."""
+    if sess.echo_err is None:
+        stderr.write(sess.error.format() + "\n")
     if report is not None:
         report.update(error=sess.error.format(), frame=sess.error_frame)
     return 1
