@@ -13,6 +13,12 @@ import os
 
 from .errors import UsageError
 
+#: ``--render`` without ``--frames``: cycles run ahead to find the end of a
+#: program (its frames are rendered); past them it goes on, and the scene's
+#: range (SCENE_RANGE in a new scene) is rendered instead.
+RENDER_LOOKAHEAD = 10000
+SCENE_RANGE = (1, 250)
+
 
 def parse_frames(text):
     """``--frames``: ``N`` -> (None, N); ``A:B`` -> (A, B); None -> (None, None)."""

@@ -202,3 +202,22 @@ def test_farm_bake_and_chunk_usage(tmp_path, monkeypatch, argv, message):
     rc, out, err = run([str(prog), *argv])
     assert rc == 2, (out, err)
     assert message in err and err.startswith("script: usage error:")
+
+
+def test_without_frames_the_farm_finds_the_programs_own_frames(tmp_path, monkeypatch):
+    """No --frames: as --render, the farm shares out the program's own frames
+    (its cycles over all plays), or the scene range when a play goes on."""
+    from script_addon import options
+    from script_addon.farm import client
+
+    prog = tmp_path / "two.s"
+    prog.write_text("script s() { if (t == 6) stop; }\nplay s();\nplay s();\n")
+    args = cli.build_parser().parse_args([str(prog), "--render", "out", "--farm", "local:1"])
+    assert client.check_args(args) == (str(prog), None, None)
+    pay, _ = P.collect(prog, args, None)
+    assert pay["length"] == 14
+    forever = tmp_path / "forever.s"
+    forever.write_text("script s() { }\nplay s();\n")
+    monkeypatch.setattr(P, "RENDER_LOOKAHEAD", 30)
+    pay, _ = P.collect(forever, args, None)
+    assert pay["length"] is None and options.SCENE_RANGE == (1, 250)

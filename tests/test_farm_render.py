@@ -96,6 +96,20 @@ def test_two_local_workers_in_chunks_of_3_equal_one_process(reference):
     assert movie.read_bytes()[4:8] == b"ftyp"          # an MP4 container
 
 
+def test_without_frames_the_farm_renders_the_programs_frames(tmp_path):
+    """No --frames: the farm renders exactly the frames --render renders, the
+    program's own (here 6: its play stops at t == 5)."""
+    prog = tmp_path / "short.s"
+    prog.write_text(SWING % "if (t == 5) stop;")
+    rc, out, err = script(prog, "--render", tmp_path / "one")
+    assert rc == 0, err[-2000:]
+    rc, out, err = script(prog, "--render", tmp_path / "farm", "--farm", "local:2",
+                          "--chunk", "4")
+    assert rc == 0, (out[-2000:], err[-2000:])
+    assert "frames 1..6 of short.s in 2 chunks of 4" in out
+    assert_same_frames(tmp_path / "farm", tmp_path / "one", range(1, 7))
+
+
 def test_a_worker_killed_mid_chunk_is_retried(reference, tmp_path):
     base, _ = reference
     mark = tmp_path / "killed"

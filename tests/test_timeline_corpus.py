@@ -20,6 +20,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from script_addon import options
 from script_addon.runtime.events import Instance, walk
 from script_addon.runtime.interp import Runtime
 from conftest import ROOT
@@ -316,7 +317,7 @@ def test_the_render_range_is_the_programs_frames_or_the_scene_range(addon, monke
     args = argparse.Namespace(frames=None)
     scene = bpy.context.scene
     scene.frame_start, scene.frame_end = 1, 250
-    monkeypatch.setattr(headless, "RENDER_LOOKAHEAD", 60)
+    monkeypatch.setattr(options, "RENDER_LOOKAHEAD", 60)
     states, _ = terminal(CORPUS["loop"])
     sess = run_program(CORPUS["loop"], name="loop.s")
     assert headless.frame_range(args, scene, sess) == (1, len(states))

@@ -65,6 +65,7 @@ from mathutils import Vector
 
 from .. import bridge
 from ..errors import ScriptError, UsageError
+from .. import options as _options
 from ..options import parse_frames, run_options
 from ..runtime.progress import TerminalBar
 from . import session as S
@@ -74,7 +75,6 @@ from .mirror import PROP_NAME
 DEFAULT_ENGINE = "BLENDER_WORKBENCH"
 RESOLUTION = (640, 480)
 CAMERA_NAME = "Script Render Camera"
-RENDER_LOOKAHEAD = 10000       # cycles run ahead to find the end of a program
 
 
 def frame_range(args, scene, sess=None):
@@ -82,7 +82,7 @@ def frame_range(args, scene, sess=None):
     ahead to its end), else the scene range; raises UsageError."""
     first, last = parse_frames(args.frames)
     if first is None and last is None:
-        length = sess.run_ahead(RENDER_LOOKAHEAD) if sess is not None else None
+        length = sess.run_ahead(_options.RENDER_LOOKAHEAD) if sess is not None else None
         if length is None:
             return scene.frame_start, scene.frame_end
         a = sess.frame0

@@ -28,7 +28,7 @@ import re
 import uuid
 
 from ..errors import ScriptSyntaxError, UsageError
-from ..options import parse_frames
+from ..options import SCENE_RANGE, parse_frames
 from . import chunks as _chunks
 from . import payload as _payload
 from .worker import encode_movie, render_chunk
@@ -51,7 +51,8 @@ def import_distributed():
 
 
 def check_args(args):
-    """(program path, first, last) of a --farm render; raises UsageError."""
+    """(program path, first, last) of a --farm render (first and last None
+    without --frames); raises UsageError."""
     if not args.render:
         raise UsageError("--farm needs --render DIR (where the frames arrive)")
     for flag, given in (("--output", args.output), ("--blend", args.blend),
@@ -64,8 +65,8 @@ def check_args(args):
     if not os.path.isfile(path):
         raise UsageError(f"no such file: {args.files[0]}")
     first, last = parse_frames(args.frames)
-    if last is None:
-        raise UsageError("--farm needs --frames A:B (or N for 1..N): the frames to share out")
+    if last is None:              # the program's own frames: farm_main finds them
+        return path, None, None
     if first is None:
         if last < 1:
             raise UsageError("--frames N needs N >= 1 with --render")
@@ -150,6 +151,10 @@ def farm_main(args, stdout, stderr):
     except ScriptSyntaxError as e:
         stderr.write(e.format() + "\n")
         return 1
+    if last is None:
+        # as --render does: the program's frames, or the scene range when it goes on
+        first, last = (1, max(pay["length"], 1)) if pay["length"] is not None \
+            else SCENE_RANGE
     for w in warnings:
         stderr.write(f"script: warning: {w}\n")
     os.makedirs(out_dir, exist_ok=True)

@@ -29,7 +29,7 @@ from pathlib import Path
 
 from ..errors import ScriptError, ScriptSyntaxError
 from ..formats.shp import clear_cache as clear_shape_cache
-from ..options import parse_sets
+from ..options import RENDER_LOOKAHEAD, parse_sets
 from ..runtime.interp import DEFAULT_BUDGET, Runtime
 from ..runtime.userlib import USER_BUILTINS
 
@@ -134,10 +134,20 @@ def _recording_finder(rt, found, warnings):
 def collect(path, args, last_frame):
     """The :class:`Payload` of program ``path`` rendered up to ``last_frame``
     with ``args`` (the parsed options). Returns (payload, warnings); raises
-    ScriptSyntaxError."""
+    ScriptSyntaxError. With ``last_frame`` None (no ``--frames``) the program
+    runs until it ends, each play bounded to RENDER_LOOKAHEAD cycles as
+    ``--render`` runs it ahead: ``payload["length"]`` is then its number of
+    cycles, or None when a play went on past the bound."""
     path = Path(path).resolve()
     trusted = not args.untrusted
-    options = {"frames": last_frame, "display": "none", "output": None,
+    bound = RENDER_LOOKAHEAD if last_frame is None else last_frame
+    truncated = []
+
+    def after_cycle(_rt, _root, count):
+        if count >= bound:
+            truncated.append(count)
+
+    options = {"frames": bound, "display": "none", "output": None, "after_cycle": after_cycle,
                "set": parse_sets(args.set), "path": list(args.path), "no_signals": True}
     sink = io.StringIO()
     rt = Runtime(out=sink.write, err=sink.write, stdin=io.StringIO(), options=options,
@@ -180,7 +190,8 @@ def collect(path, args, last_frame):
     payload = Payload(program=path.name, client_program=str(path),
                       roots=[(str(r), f) for r, f in zip(roots, files)],
                       builtins=builtins,
-                      options={k: v for k, v in vars(args).items() if k not in _PER_CHUNK})
+                      options={k: v for k, v in vars(args).items() if k not in _PER_CHUNK},
+                      length=None if truncated else rt.frames_played)
     return payload, warnings
 
 
