@@ -137,7 +137,7 @@ def demo_streams():
     twins, out = [], []
     real = devices.open_device
 
-    def open_twin(kind, output=None, write=None, mono=False):
+    def open_twin(kind, output=None, write=None, check_write=None, mono=False):
         twins.append(TwinRegis(write, mono))
         return twins[-1]
 

@@ -15,6 +15,9 @@ transform:
   ``r`` around the segment);
 - *corners*: the polygon's vertices (against a sphere of radius ``r``).
 
+Only the features whose bounding boxes meet the box of the sweep are tested
+(an exact broad phase: nothing else can be touched).
+
 Polygons are two-sided. The contact is the smallest fraction over all
 features; at the same fraction a face wins over an edge and an edge over a
 corner. Its ``normal`` is the unit vector from the surface towards the
@@ -101,9 +104,16 @@ def build_mesh(parts) -> Mesh:
         empty = np.zeros((0, 3))
         return Mesh(np.zeros((0, 3, 3)), empty, np.zeros((0, 2, 3)), empty)
     tris = np.concatenate(tris)
-    n = np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0])
-    length = np.linalg.norm(n, axis=1)
-    keep = length > _EPS * (1.0 + np.abs(tris).max(axis=(1, 2)) ** 2)
+    e1, e2 = tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0]
+    n = np.empty_like(e1)                  # the cross product, column by column
+    n[:, 0] = e1[:, 1] * e2[:, 2] - e1[:, 2] * e2[:, 1]
+    n[:, 1] = e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2]
+    n[:, 2] = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+    length = np.sqrt(np.einsum("ij,ij->i", n, n))
+    a = np.abs(tris)
+    scale = np.maximum(np.maximum(a[:, 0], a[:, 1]), a[:, 2])
+    scale = np.maximum(np.maximum(scale[:, 0], scale[:, 1]), scale[:, 2])
+    keep = length > _EPS * (1.0 + scale ** 2)
     tris, n = tris[keep], n[keep] / length[keep, None]
     return Mesh(tris, n, np.concatenate(edges), np.concatenate(verts))
 
@@ -195,6 +205,29 @@ def _corners(mesh, p0, d, r):
     return _first_root(qa, qb, qc)
 
 
+def _near(mesh: Mesh, p0, p1, r) -> Mesh:
+    """The features whose bounding boxes meet the sweep's box (the box of both
+    spheres): the broad phase. It is exact, not an estimate: every point the
+    sphere touches lies within ``r`` of a centre on the segment, so inside that
+    box, and so does the box of any feature it touches."""
+    lo = np.minimum(p0, p1) - r
+    hi = np.maximum(p0, p1) + r
+
+    def meets(pts):                       # (N, k, 3) -> (N,) bool
+        mx = mn = pts[:, 0]
+        for j in range(1, pts.shape[1]):  # elementwise: far faster than max(axis=1)
+            mx = np.maximum(mx, pts[:, j])
+            mn = np.minimum(mn, pts[:, j])
+        ok = (mx >= lo) & (mn <= hi)
+        return ok[:, 0] & ok[:, 1] & ok[:, 2]
+
+    keep_t = meets(mesh.tris)
+    keep_e = meets(mesh.edges)
+    keep_v = meets(mesh.verts[:, None, :])
+    return Mesh(mesh.tris[keep_t], mesh.normals[keep_t], mesh.edges[keep_e],
+                mesh.verts[keep_v])
+
+
 def sphere_mesh_contact(mesh: Mesh, p0, p1, r):
     """The first :class:`Contact` of the moving sphere with ``mesh``, or None.
     Raises ValueError for a negative radius or a non-finite input."""
@@ -204,6 +237,7 @@ def sphere_mesh_contact(mesh: Mesh, p0, p1, r):
         raise ValueError(f"radius {r!r} is negative")
     p0 = np.asarray(p0, dtype=float)
     d = np.asarray(p1, dtype=float) - p0
+    mesh = _near(mesh, p0, p0 + d, r)
     best = (_INF, 3, -1)
     tf = side = None
     if len(mesh.tris):
