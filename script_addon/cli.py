@@ -150,6 +150,7 @@ def repl(rt, stdin, stdout, stderr):
             stderr.write(e.format() + "\n")
         except KeyboardInterrupt:
             stderr.write("interrupted\n")
+            rt.clear_interrupts()        # at the prompt a signal ends the statement
         buf = []
         stdout.flush()
     return 0
@@ -195,9 +196,10 @@ def main(argv=None, stdin=None, stdout=None, stderr=None):
         stdout.flush()
         stderr.write(e.format() + "\n")
         return 1
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as e:
+        stdout.flush()
         stderr.write("script: interrupted\n")
-        return 1
+        return getattr(e, "status", 130)     # 128 + SIGINT, or + SIGTERM
     finally:
         try:
             rt.close()

@@ -69,8 +69,23 @@ class ScriptRuntimeError(ScriptError):
     """An error raised while a program runs (division by zero, bad argument...)."""
 
 
-class ScriptTimeout(ScriptRuntimeError):
-    """The runaway guard stopped an activation that ran past its time budget."""
+class ScriptTimeout(BaseException):
+    """The runaway guard stopped code that ran past its time budget.
+
+    Not a :class:`ScriptError` and not an ``Exception``: no built-in, data-file
+    reader or user Python built-in can catch it by accident (``except
+    ScriptRuntimeError`` / ``except Exception``); only the interpreter's guard
+    turns it into the user's error."""
+
+
+class ProgramInterrupted(KeyboardInterrupt):
+    """A second SIGINT or SIGTERM while one is pending: the program ends at
+    once; ``status`` is the exit status (128 + the signal number)."""
+
+    def __init__(self, signum=2):
+        super().__init__(signum)
+        self.signum = signum
+        self.status = 128 + int(signum)
 
 
 class DataFileError(ScriptError):

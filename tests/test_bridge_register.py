@@ -5,6 +5,8 @@ longer drives anything."""
 
 from __future__ import annotations
 
+import signal
+
 import bpy
 
 from test_bridge_util import DATA, run_program
@@ -36,7 +38,10 @@ def state():
 
 def test_nothing_of_ours_is_left_after_unregister(addon_module, empty_scene, tmp_path):
     from script_addon.bridge import bake, session as S
+    from script_addon.runtime import watchdog as W
 
+    W.restore_signal()          # an earlier test of this process may have armed it
+    alarm = signal.getsignal(signal.SIGALRM)
     before = state()
     assert before["handlers"] == {} and before["ops"] == [] and before["types"] == []
     addon_module.register()
@@ -58,10 +63,12 @@ def test_nothing_of_ours_is_left_after_unregister(addon_module, empty_scene, tmp
         bpy.ops.script_anim.import_object(filepath=str(DATA / "cube.prm"))
         bpy.ops.wm.save_as_mainfile(filepath=str(tmp_path / "x.blend"))
         assert S.SESSIONS
+        assert signal.getsignal(signal.SIGALRM) == W._Alarm.handler   # the guard ran
     finally:
         addon_module.unregister()
     assert state() == before
     assert S.SESSIONS == {}
+    assert signal.getsignal(signal.SIGALRM) == alarm    # the disposition is given back
     # the timeline drives nothing now: the objects keep their state
     arm = bpy.data.objects["arm"]
     z = arm.location.z

@@ -307,7 +307,7 @@ def test_a_signal_makes_interrupt_true_during_a_play(tmp_path, sig):
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
-def test_a_second_signal_ends_the_play(tmp_path, sig):
+def test_a_second_signal_ends_the_program(tmp_path, sig):
     proc = _start('''
         script stubborn() {
             on (t == 0) print("ready\\n");
@@ -322,10 +322,11 @@ def test_a_second_signal_ends_the_play(tmp_path, sig):
     assert line == "seen\n" and time.monotonic() < deadline
     os.kill(proc.pid, sig)
     rc, out, err = _finish(proc)
-    assert (rc, out) == (0, "after the play\n"), err
+    assert (rc, out) == (128 + sig, ""), err
+    assert err == "script: interrupted\n"
 
 
-def test_a_second_sigint_ends_even_a_runaway_cycle(tmp_path):
+def test_a_second_sigint_ends_the_program_even_in_a_runaway_cycle(tmp_path):
     proc = _start('''
         script spin() { print("ready\\n"); while (1) ; }
         play spin();
@@ -335,7 +336,7 @@ def test_a_second_sigint_ends_even_a_runaway_cycle(tmp_path):
     time.sleep(0.3)
     os.kill(proc.pid, signal.SIGINT)
     rc, out, err = _finish(proc)
-    assert (rc, out) == (0, "after the play\n"), err
+    assert (rc, out) == (130, ""), err
     assert "Traceback" not in err
 
 

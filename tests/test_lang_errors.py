@@ -237,7 +237,10 @@ def test_budget_is_armed_per_top_level_statement_and_per_cycle():
     assert calls == [3.0, 3.0, 3.0]
     calls.clear()
     rt.run_source("script s() { if (t == 4) stop; }\nplay s();", "b.s")
-    assert len(calls) == 1 + 5          # the play statement, then its 5 cycles
+    # the play statement, its 5 cycles, then the statement's own time goes on
+    # with what was left of its budget (cycles do not reset it)
+    assert len(calls) == 1 + 5 + 1 and calls[:6] == [3.0] * 6
+    assert 0 < calls[6] <= 3.0
 
 
 def test_zero_budget_disables_the_guard():

@@ -150,4 +150,6 @@ def register() -> None:
 
 
 def unregister() -> None:
+    from ..runtime.watchdog import restore_signal
     unregister_modules(_modules)
+    restore_signal()                # SIGALRM is again what it was before us

@@ -20,7 +20,8 @@ from pathlib import Path
 
 from .. import builtins as _builtins_pkg  # noqa: F401  (registers the built-ins)
 from ..builtins.registry import BUILTINS
-from ..errors import ScriptError, ScriptRuntimeError, ScriptTimeout, line_of
+from ..errors import (ProgramInterrupted, ScriptError, ScriptRuntimeError, ScriptTimeout,
+                      line_of)
 from ..lang.compiler import Compiler, stack_depth
 from ..lang.parser import parse
 from ..lang.symbols import CONSTANTS, DEFAULTS, Symbols
@@ -78,6 +79,10 @@ def _pow(a, b):
     return math.pow(a, b)
 
 
+def _stop(ev, running):
+    return events.stop(_event(ev), running)
+
+
 class _Play(Exception):
     """Raised to unwind the top level when Blender binds a play (not an error)."""
 
@@ -124,7 +129,7 @@ class Runtime:
         G = self.G
         G.update(_S_num=_num, _S_str=_str, _S_event=_event, _S_track=_track,
                  _S_fmod=_fmod, _S_pow=_pow, _S_arm=self._arm,
-                 _S_start=events.start, _S_stop=events.stop, _S_play=self._play,
+                 _S_start=events.start, _S_stop=_stop, _S_play=self._play,
                  _S_kill=events.Instance.kill)
 
     def _bind(self, b):
@@ -177,7 +182,15 @@ class Runtime:
             self.warn(text)
 
     def read_number(self):
-        """Next number from standard input, scanf style; 0 at end of input."""
+        """Next number from standard input, scanf style; 0 at end of input.
+        Time spent waiting for input does not count against the time budget."""
+        left = self.watchdog.pause()
+        try:
+            return self._read_number()
+        finally:
+            self.watchdog.resume(left)
+
+    def _read_number(self):
         stream = self._stdin if self._stdin is not None else sys.stdin
         while True:
             while self._pending_input:
@@ -337,14 +350,15 @@ class Runtime:
         if self.play_hook is not None:
             self.play_hook(root)
             return 0.0
+        left = self.watchdog.pause()     # the cycles have budgets of their own
         self.run_play(root)
+        self.watchdog.resume(left)       # the statement's time goes on from there
         return 0.0
 
     def run_play(self, root, frames=None):
         """Run cycles of ``root`` until it stops, is interrupted or hits the limit."""
         limit = frames if frames is not None else self.options.get("frames")
-        self.interrupted = False
-        self._interrupts = 0
+        self.interrupted = False         # intr() is 0 again; a pending signal stays
         restore = self._install_signals()
         count = 0
         try:
@@ -360,11 +374,6 @@ class Runtime:
                 hook = self.options.get("after_cycle")
                 if hook:
                     hook(self, root, count)
-        except KeyboardInterrupt:
-            # the second SIGINT ends the play (even inside a long cycle); as
-            # for any end of a play, the interpreter then reads on (SPEC §6)
-            if self._interrupts < 2:
-                raise
         finally:
             restore()
         return count
@@ -383,10 +392,7 @@ class Runtime:
             return lambda: None
 
         def handler(signum, frame):
-            self._interrupts += 1
-            self.interrupted = True
-            if self._interrupts >= 2 and signum == signal.SIGINT:
-                raise KeyboardInterrupt
+            self._note_signal(signum)
 
         old = {}
         for sig in (signal.SIGINT, signal.SIGTERM):
@@ -399,6 +405,19 @@ class Runtime:
             for sig, h in old.items():
                 signal.signal(sig, h)
         return restore
+
+    def _note_signal(self, signum):
+        """SIGINT/SIGTERM: the first makes intr() 1 and stays pending (no play
+        resets it); a second one while it is pending ends the program at once."""
+        self._interrupts += 1
+        self.interrupted = True
+        if self._interrupts >= 2:
+            raise ProgramInterrupted(signum)
+
+    def clear_interrupts(self):
+        """Forget pending signals (the interactive prompt, after a statement)."""
+        self._interrupts = 0
+        self.interrupted = False
 
     def interrupt(self):
         """Blender's Stop button / an external request: intr() becomes true."""

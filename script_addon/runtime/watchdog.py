@@ -52,6 +52,22 @@ class _Alarm:
             cls.installed = True
 
     @classmethod
+    def uninstall(cls):
+        """Give SIGALRM back to the handler that was there before ours."""
+        if not cls.installed:
+            return
+        cls.armed = None
+        try:
+            signal.setitimer(signal.ITIMER_REAL, 0)
+            if signal.getsignal(signal.SIGALRM) == cls.handler:
+                prev = cls.previous
+                signal.signal(signal.SIGALRM, prev if prev is not None else signal.SIG_DFL)
+        except (ValueError, OSError):   # not the main thread: nothing to restore
+            return
+        cls.installed = False
+        cls.previous = None
+
+    @classmethod
     def handler(cls, signum, frame):
         wd = cls.armed
         if wd is not None and wd.active and time.monotonic() >= wd.deadline - 0.001:
@@ -61,6 +77,11 @@ class _Alarm:
         prev = cls.previous
         if callable(prev):
             prev(signum, frame)
+
+
+def restore_signal():
+    """Unregister: SIGALRM's disposition is the one found before the guard."""
+    _Alarm.uninstall()
 
 
 def _main_thread():
@@ -110,6 +131,20 @@ class Watchdog:
                                                 daemon=True)
                 self._thread.start()
             self._wake.set()
+
+    def pause(self):
+        """Stop the clock (time spent waiting, not running Script code);
+        returns what :meth:`resume` needs: the time left, or None if unarmed."""
+        if not self.active:
+            return None
+        left = self.deadline - time.monotonic()
+        self.disarm()
+        return left
+
+    def resume(self, left):
+        """Restart the clock paused by :meth:`pause` with the time that was left."""
+        if left is not None:
+            self.arm(max(left, 0.001))
 
     def disarm(self):
         if self._timer:

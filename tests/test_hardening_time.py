@@ -1,0 +1,138 @@
+"""Issue 15, time: the runaway guard cannot be defeated and counts only time
+spent running Script code; signals end a program that ignores them."""
+
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+import pytest
+
+from script_addon.errors import ScriptError, ScriptTimeout
+from script_addon.formats import files
+from script_addon.runtime import watchdog as W
+from script_addon.runtime.interp import Runtime
+from script_addon.scene.model import World
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def run_sub(src, tmp_path, *args, timeout=60):
+    prog = tmp_path / "p.s"
+    prog.write_text(textwrap.dedent(src))
+    return subprocess.run([sys.executable, "-m", "script_addon", *args, str(prog)],
+                          cwd=REPO, capture_output=True, text=True, timeout=timeout)
+
+
+def test_a_top_level_loop_of_plays_hits_the_statement_budget(tmp_path):
+    # each play's cycles used to re-arm the guard and reset the statement's deadline
+    r = run_sub('''
+        script s() { stop; }
+        for (;;) play s();
+    ''', tmp_path, "--budget", "0.3")
+    assert r.returncode == 1, r.stderr
+    assert "p.s:3:" in r.stderr and "time budget of 0.3 s exceeded" in r.stderr
+    assert "Traceback" not in r.stderr
+
+
+def test_statements_after_a_play_keep_their_own_budget():
+    rt = Runtime(out=lambda s: None, budget=0.3)
+    with pytest.raises(ScriptError) as info:
+        rt.run_source("script s() { if (t == 2) stop; }\n"
+                      "x = 0;\n{ play s(); while (1) x = x + 1; }\n", "after.s")
+    assert "time budget" in info.value.message and info.value.line == 3
+
+
+def test_no_data_file_lookup_swallows_the_timeout():
+    def finder(name, ext):
+        raise W._Timeout()
+    with pytest.raises(ScriptTimeout):
+        World(find_data=finder).ldobj("anything")
+    with pytest.raises(ScriptTimeout):
+        files.resolve("nothere", ".prm", "/nonexistent-dir", finder)
+
+
+def test_a_loop_calling_ldobj_ends_with_the_budget_error():
+    rt = Runtime(out=lambda s: None, budget=0.3)
+    rt.current_dir = os.path.join(REPO, "tests", "data")
+    with pytest.raises(ScriptError) as info:
+        rt.run_source('for (;;) { ldobj("tet"); delobj("tet"); }', "ld.s")
+    assert "time budget" in info.value.message, info.value.message
+    assert info.value.line == 1
+
+
+class SlowInput:
+    """Standard input of a user who takes a while to type each line."""
+
+    def __init__(self, lines, delay):
+        self.lines = list(lines)
+        self.delay = delay
+
+    def readline(self):
+        time.sleep(self.delay)
+        return self.lines.pop(0) if self.lines else ""
+
+
+def test_waiting_in_read_is_not_script_time():
+    out = []
+    rt = Runtime(out=out.append, budget=0.25, stdin=SlowInput(["4\n", "5\n"], 0.4))
+    rt.run_source('x = read() + read();\nprint("%g\\n", x);', "read.s")
+    assert out == ["9\n"]
+
+
+def test_the_budget_still_holds_after_a_read():
+    rt = Runtime(out=lambda s: None, budget=0.3, stdin=SlowInput(["1\n"], 0.4))
+    with pytest.raises(ScriptError) as info:
+        rt.run_source("{ x = read(); while (1) x = x + 1; }", "r2.s")
+    assert "time budget" in info.value.message
+
+
+def _start(src, tmp_path):
+    prog = tmp_path / "sig.s"
+    prog.write_text(textwrap.dedent(src))
+    env = dict(os.environ, PYTHONUNBUFFERED="1")
+    proc = subprocess.Popen([sys.executable, "-m", "script_addon", "--budget", "0", str(prog)],
+                            cwd=REPO,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    assert proc.stdout.readline() == "ready\n"
+    return proc
+
+
+@pytest.mark.parametrize("sig,status", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
+def test_a_second_signal_ends_an_endless_series_of_plays(tmp_path, sig, status):
+    proc = _start('''
+        n = 0;
+        script s() { if (!n) print("ready\\n"); n = 1; stop; }
+        for (;;) play s();
+    ''', tmp_path)
+    try:
+        os.kill(proc.pid, sig)
+        time.sleep(0.2)
+        os.kill(proc.pid, sig)
+        out, err = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == status, err
+    assert "script: interrupted" in err and "Traceback" not in err
+
+
+def test_unregister_gives_sigalrm_back():
+    def mine(signum, frame):
+        pass
+    old = signal.signal(signal.SIGALRM, mine)
+    W._Alarm.uninstall()
+    try:
+        rt = Runtime(out=lambda s: None, budget=5)
+        rt.run_source("x = 1;", "a.s")             # installs the guard's handler
+        assert signal.getsignal(signal.SIGALRM) == W._Alarm.handler
+        W.restore_signal()
+        assert signal.getsignal(signal.SIGALRM) is mine
+        rt.run_source("x = 2;", "b.s")             # a later run installs it again
+        assert rt.globals["x"] == 2.0
+        W.restore_signal()
+        assert signal.getsignal(signal.SIGALRM) is mine
+    finally:
+        signal.signal(signal.SIGALRM, old)
