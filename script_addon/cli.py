@@ -83,8 +83,30 @@ def parse_sets(items):
     return out
 
 
+MAX_BUDGET = 1e6            # seconds (setitimer and the deadline stay exact)
+MAX_RECURSION = 1000000     # nested Script calls
+
+
+def check_limits(args):
+    """--budget, --recursion and --builtins values that cannot work are usage errors."""
+    import math
+    b = args.budget
+    if b is not None and not (math.isfinite(b) and 0 <= b <= MAX_BUDGET):
+        raise UsageError(f"--budget takes seconds from 0 (no guard) to {MAX_BUDGET:g}, "
+                         f"not {b!r}")
+    r = args.recursion
+    if r is not None and not 1 <= r <= MAX_RECURSION:
+        raise UsageError(f"--recursion takes a whole number from 1 to {MAX_RECURSION}, not {r}")
+    for f in args.builtins:
+        if not os.path.isfile(f):
+            raise UsageError(f"--builtins: no such file: {f}")
+        if not f.endswith(".py"):
+            raise UsageError(f"--builtins takes a Python module (FILE.py), not {f}")
+
+
 def make_runtime(args, out=None, err=None, stdin=None):
     from .runtime.interp import DEFAULT_BUDGET, DEFAULT_RECURSION, Runtime
+    check_limits(args)
     first, frames = parse_frames(args.frames)
     if first is not None and not args.render:
         raise UsageError("--frames A:B needs --render; use --frames N in the terminal")

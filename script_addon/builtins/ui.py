@@ -27,6 +27,7 @@ panel's values and real object positions). This module stays pure.
 
 from __future__ import annotations
 
+import math
 import sys
 from dataclasses import dataclass
 
@@ -104,7 +105,8 @@ def split_items(text: str) -> tuple:
 
 
 def clamp(x: float, lo: float, hi: float) -> float:
-    return lo if x < lo else hi if x > hi else x
+    """``x`` within [lo, hi]; NaN becomes ``lo`` (a slider never leaves its range)."""
+    return hi if x > hi else x if x >= lo else lo
 
 
 def menu_index(control: Control, value) -> int:
@@ -119,7 +121,8 @@ def menu_index(control: Control, value) -> int:
             raise ScriptRuntimeError(
                 f"menu '{control.name}' has no item {text!r} "
                 f"(items: {', '.join(control.items)})") from None
-    if value != int(value) or not 0 <= value < len(control.items):
+    if not math.isfinite(value) or value != int(value) or \
+            not 0 <= value < len(control.items):
         raise ScriptRuntimeError(
             f"menu '{control.name}': choice {value:g} is not an item index "
             f"0 to {len(control.items) - 1}")
@@ -128,11 +131,14 @@ def menu_index(control: Control, value) -> int:
 
 def _number(control, text):
     try:
-        return float(text)
+        value = float(text)
     except ValueError:
+        value = math.nan
+    if not math.isfinite(value):
         raise ScriptRuntimeError(
             f"--set {control.name}={text}: {control.kind} '{control.name}' "
-            "needs a number") from None
+            "needs a number (a finite one)")
+    return value
 
 
 def parse_point(name, text) -> tuple:
@@ -142,7 +148,7 @@ def parse_point(name, text) -> tuple:
         values = [float(w) for w in words]
     except ValueError:
         values = None
-    if values is None or len(values) > 3:
+    if values is None or len(values) > 3 or not all(math.isfinite(v) for v in values):
         raise ScriptRuntimeError(f"--set {name}={text}: a locator takes up to three "
                                  "numbers x,y,z")
     return tuple(values + [0.0] * (3 - len(values)))
@@ -200,6 +206,9 @@ class TerminalUI:
 @builtin("slider", "s r r r?", "A slider named NAME from MIN to MAX: its current value "
          "(DEFAULT, or MIN, until it is moved; --set NAME=V in the terminal).", GROUP)
 def slider(rt, name, lo, hi, default=None):
+    if not all(math.isfinite(v) for v in (lo, hi, lo if default is None else default)):
+        raise ScriptRuntimeError(f"slider '{name}': minimum, maximum and default must be "
+                                 "finite numbers")
     if lo > hi:
         raise ScriptRuntimeError(f"slider '{name}': minimum {lo:g} is above maximum {hi:g}")
     default = lo if default is None else clamp(default, lo, hi)

@@ -97,16 +97,33 @@ def format_c(fmt: str, args) -> str:
             if isinstance(value, str):
                 out.append((spec + "s") % value[:1])
             else:
-                code = int(_num(value, conv)) & 0x10FFFF
-                out.append((spec + "c") % chr(code))
+                out.append((spec + "c") % _char(_num(value, conv)))
         else:  # s
             spec = "%" + flags + (width or "") + ("." + prec if prec is not None else "")
             if isinstance(value, float):
                 value = "%g" % value
             elif not isinstance(value, str):
-                value = str(value)
+                raise ScriptRuntimeError(f"print: %s needs a string or a number, not "
+                                         f"{_what(value)}")
             out.append((spec + "s") % value)
     return "".join(out)
+
+
+def _char(v):
+    """The character of code ``v`` (C's %c: the code is taken modulo 0x110000)."""
+    if not math.isfinite(v):
+        raise ScriptRuntimeError(f"print: %c needs a character code, not {v:g}")
+    code = int(v) & 0x10FFFF
+    if 0xD800 <= code <= 0xDFFF:
+        raise ScriptRuntimeError(f"print: %c of {code} is not a character (it is half "
+                                 "of a UTF-16 surrogate pair)")
+    return chr(code)
+
+
+def _what(value):
+    if value is None:
+        return "an unset event"
+    return "an event" if hasattr(value, "script") and hasattr(value, "m") else "a track"
 
 
 _BASES = {"d": "%d", "i": "%d", "u": "%d", "o": "%o", "x": "%x", "X": "%X"}

@@ -17,6 +17,7 @@ from __future__ import annotations
 import importlib.util
 import inspect
 import itertools
+import re
 from pathlib import Path
 
 from ..builtins.registry import Builtin, parse_sig
@@ -57,6 +58,16 @@ def _wrap(fn, name):
     return call
 
 
+_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+
+
+def _iter(names):
+    try:
+        return list(names)
+    except TypeError:
+        return [None]
+
+
 def load_user_builtins(path):
     """Import the module at ``path``; return its functions as :class:`Builtin`."""
     path = Path(path)
@@ -64,6 +75,8 @@ def load_user_builtins(path):
         raise ScriptError(f"built-ins file {path} not found", str(path))
     mod_name = f"script_user_builtins_{next(_count)}"
     spec = importlib.util.spec_from_file_location(mod_name, path)
+    if spec is None or spec.loader is None:
+        raise ScriptError(f"built-ins file {path} is not a Python module (.py)", str(path))
     module = importlib.util.module_from_spec(spec)
     try:
         spec.loader.exec_module(module)
@@ -78,9 +91,14 @@ def load_user_builtins(path):
         names = [n for n, v in vars(module).items()
                  if inspect.isfunction(v) and not n.startswith("_")
                  and v.__module__ == mod_name]
+    if isinstance(names, str) or not all(isinstance(n, str) for n in _iter(names)):
+        raise ScriptError("SCRIPT_BUILTINS must be a list of function names", str(path))
     out = []
     for name in names:
-        fn = getattr(module, name)
+        fn = getattr(module, name, None)
+        if not inspect.isfunction(fn) or not _NAME.match(name):
+            raise ScriptError(f"SCRIPT_BUILTINS names '{name}', which is not a function "
+                              f"of the module with a Script name", str(path))
         sig = inspect.signature(fn)
         params = list(sig.parameters.values())
         wants_rt = bool(params) and params[0].name == "rt"
