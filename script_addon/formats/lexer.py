@@ -11,6 +11,7 @@ number, and as a comment everywhere else.
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass
 
@@ -124,7 +125,10 @@ class Reader:
     def number(self, tok, what) -> float:
         if tok.kind != "number":
             raise self.error(tok, f"expected a number for {what}, found '{tok.text}'")
-        return tok.value
+        value = tok.value
+        if not math.isfinite(value):
+            raise self.error(tok, f"the number '{tok.text}' for {what} is too large")
+        return value
 
     def integer(self, tok, what, minimum=None) -> int:
         if tok.kind != "number" or not is_integer(tok.text):

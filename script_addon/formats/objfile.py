@@ -201,7 +201,8 @@ class _Parser:
         self.used.add(tok.text)
         return self.decls[tok.text]
 
-    def structure(self) -> Struct:
+    def open_struct(self):
+        """``[ JOINT``: the new :class:`Struct` and its opening token."""
         open_tok = self.take()  # '['
         head = self.take()
         if head is None:
@@ -214,7 +215,12 @@ class _Parser:
         if decl.kind != "joint":
             raise self.err(head, f"a structure starts with a joint name; "
                                  f"'{head.text}' is a primitive")
-        node = Struct(head.text)
+        return Struct(head.text), open_tok
+
+    def structure(self) -> Struct:
+        """The bracketed structure, read with an explicit stack (any depth)."""
+        node, open_tok = self.open_struct()
+        stack = []
         while True:
             tok = self.peek()
             if tok is None:
@@ -223,9 +229,15 @@ class _Parser:
                                      f"{open_tok.col}")
             if tok.kind == "]":
                 self.take()
-                return node
+                if not stack:
+                    return node
+                parent, parent_open = stack.pop()
+                parent.items.append(node)
+                node, open_tok = parent, parent_open
+                continue
             if tok.kind == "[":
-                node.items.append(self.structure())
+                stack.append((node, open_tok))
+                node, open_tok = self.open_struct()
                 continue
             self.take()
             if tok.kind != "word":

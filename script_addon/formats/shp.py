@@ -75,7 +75,8 @@ def parse_shp(text: str, path="<shape>") -> ShapeData:
     nverts = rd.integer(counts[0], "the number of vertices", minimum=0)
     npolys = rd.integer(counts[1], "the number of polygons", minimum=0)
 
-    verts = np.empty((nverts, 3), dtype=np.float64)
+    # a count is only a claim: room for the lines the file can hold, no more
+    verts = np.empty((min(nverts, len(lines)), 3), dtype=np.float64)
     for i in range(nverts):
         toks = next(it, None)
         if toks is None:

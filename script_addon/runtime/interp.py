@@ -18,6 +18,8 @@ import sys
 import types
 from pathlib import Path
 
+import numpy as _np
+
 from .. import builtins as _builtins_pkg  # noqa: F401  (registers the built-ins)
 from ..builtins.registry import BUILTINS
 from ..errors import (ProgramInterrupted, ScriptError, ScriptRuntimeError, ScriptTimeout,
@@ -326,7 +328,10 @@ class Runtime:
         sys.setrecursionlimit(depth + self.recursion_limit + 200)
         self._rec_base = depth
         try:
-            return fn(*args)
+            # huge but finite values (a viewpoint at 1e308) overflow in numpy's
+            # geometry: the drawing degenerates, no warning text reaches the user
+            with _np.errstate(all="ignore"):
+                return fn(*args)
         except _Play:
             return None
         except ScriptTimeout as e:

@@ -296,19 +296,19 @@ class World:
                 f"'{clash[0]}' is already used by another object")
         source = source or data.path
 
-        def build(item, parent):
+        top, stack = None, [(data.structure, None)]     # any depth: no recursion
+        while stack:
+            item, parent = stack.pop()
             name = item if isinstance(item, str) else item.joint
             d = data.decls[name]
             state = dict(loc=d.loc, rot=d.rot, scale=d.scale, source=source)
             if d.kind == PRIM:
                 state.update(shape=d.prim.shape, color=d.prim.color)
             node = self._new_node(name, d.kind, parent, **state)
+            top = top or node
             if not isinstance(item, str):
-                for sub in item.items:
-                    build(sub, node)
-            return node
-
-        return build(data.structure, None)
+                stack.extend((sub, node) for sub in reversed(item.items))
+        return top
 
     # ------------------------------------------------------ built-ins
     def ldobj(self, name, find_data=None) -> Node:
@@ -412,15 +412,15 @@ class World:
                                          f"parts would both be named '{nm}'")
             seen[nm] = nid
 
-        def copy(n, parent):
+        top, stack = None, [(src, None)]                # any depth: no recursion
+        while stack:
+            n, parent = stack.pop()
             c = self._new_node(plan[n.id], n.kind, parent, loc=n.loc, rot=n.rot,
                                scale=n.scale, visible=n.visible, color=n.color,
                                shape=n.shape, source=n.source)
-            for ch in n.children:
-                copy(ch, c)
-            return c
-
-        return copy(src, None)
+            top = top or c
+            stack.extend((ch, c) for ch in reversed(n.children))
+        return top
 
     def groupobj(self, joint, *objs) -> Node:
         """Create the joint ``joint`` at the origin, as a root, with ``objs``

@@ -33,6 +33,7 @@ _TOKEN = re.compile(r"\S+")
 _NUMBER = re.compile(
     r"[+-]?(?:(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|inf|infinity|nan)\Z", re.IGNORECASE)
 _COUNT = re.compile(r"\d+\Z")
+MAX_VALUES = 65536          # values per mark a track file may declare
 
 
 def _tokens(line):
@@ -75,6 +76,9 @@ def parse_trk(text: str, path="<track>"):
                 fail(lineno, col, "expected the number of values per mark (a whole "
                                   f"number) after 'trk', found '{tok}'")
             n = int(tok)
+            if n > MAX_VALUES:
+                fail(lineno, col, f"{tok} values per mark is too many (at most "
+                                  f"{MAX_VALUES})")
             if toks:
                 col, tok = toks[0]
                 fail(lineno, col, f"unexpected '{tok}' after the value count: "
@@ -95,7 +99,12 @@ def parse_trk(text: str, path="<track>"):
                                   f"found '{tok}'")
             if not _NUMBER.match(tok):
                 fail(lineno, col, f"value '{tok}' is not a number")
-            values.append(float(tok))
+            value = float(tok)
+            if math.isinf(value) and any(ch.isdigit() for ch in tok):
+                # 'inf' may be written as such; a number too big for a double
+                # must not quietly become it
+                fail(lineno, col, f"value '{tok}' is too large (write inf for infinity)")
+            values.append(value)
         if len(values) != n:
             fail(lineno, len(line.split("#", 1)[0].rstrip()) + 1,
                  f"wrong value count: mark at key {fmt_num(key)} has {len(values)} "
