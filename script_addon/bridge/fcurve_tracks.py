@@ -228,8 +228,10 @@ class Curve:
         return len(self.x)
 
     def same(self, other):
+        # a NaN mark reads back as NaN: that is no edit by the user
         return other is not None and all(
-            np.array_equal(getattr(self, a), getattr(other, a)) for a in self.__slots__)
+            np.array_equal(getattr(self, a), getattr(other, a), equal_nan=True)
+            for a in self.__slots__)
 
     def sorted(self):
         """Sorted by frame, one keyframe per frame (the last of equal ones)."""
@@ -782,7 +784,7 @@ class FCurveTrack(Track):
                 prev = old_vals[o][i] if o >= 0 else None
                 if y is None:
                     y = prev if prev is not None else self._default(i, xj, scene)
-                elif prev is not None and float(F32(prev)) == y:
+                elif prev is not None and (float(F32(prev)) == y or (y != y and prev != prev)):
                     y = prev
                 row.append(float(y))
             keys.append(key + 0.0)

@@ -40,6 +40,7 @@ from .mirror import BlenderWorld, Mirror
 
 CHECKPOINT_EVERY = 20          # cycles between checkpoints
 LOG_LINES = 2000
+LOG_WIDTH = 4096               # longer lines (and unfinished ones) wrap: bounded log
 PROP_SESSIONS = "script_sessions"
 
 SESSIONS: dict = {}            # program key -> Session
@@ -52,6 +53,19 @@ def _watchdog():
         from ..runtime.watchdog import Watchdog
         _WATCHDOG.append(Watchdog())
     return _WATCHDOG[0]
+
+
+def _wrapped(lines):
+    """``lines`` with every line longer than LOG_WIDTH cut into pieces (only
+    the last LOG_LINES pieces are kept anyway)."""
+    for line in lines:
+        if len(line) <= LOG_WIDTH:
+            yield line
+            continue
+        start = max(0, len(line) - LOG_WIDTH * LOG_LINES)
+        start -= start % LOG_WIDTH
+        for i in range(start, len(line), LOG_WIDTH):
+            yield line[i:i + LOG_WIDTH]
 
 
 class Session:
@@ -127,10 +141,16 @@ class Session:
     def _write(self, text):
         if self._muted:
             return
-        text = self._partial + text
-        lines = text.split("\n")
-        self._partial = lines.pop()
-        self.log.extend(lines)
+        # the unfinished line is at most LOG_WIDTH long, so a program that
+        # prints without newlines costs the same per print at every frame
+        lines = (self._partial + text).split("\n")
+        partial = lines.pop()
+        if len(partial) > LOG_WIDTH:
+            cut = len(partial) - len(partial) % LOG_WIDTH
+            lines.append(partial[:cut])
+            partial = partial[cut:]
+        self._partial = partial
+        self.log.extend(_wrapped(lines))
 
     def _write_err(self, text):
         for line in text.rstrip("\n").split("\n"):

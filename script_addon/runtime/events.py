@@ -75,17 +75,30 @@ class Instance:
         return f"<event {self.script.name}#{self.serial} {state}>"
 
     def __deepcopy__(self, memo):
-        new = Instance.__new__(Instance)
-        memo[id(self)] = new
+        """Copy the whole tree this instance is in, without recursion (a tree
+        of any depth): every instance first, then their memories, whose event
+        variables then find the copies in ``memo``."""
         import copy
-        new.script = self.script
-        new.act = self.act
-        new.m = copy.deepcopy(self.m, memo)
-        new.children = copy.deepcopy(self.children, memo)
-        new.parent = copy.deepcopy(self.parent, memo)
-        new.dead = self.dead
-        new.serial = self.serial
-        return new
+        top = self
+        while top.parent is not None and id(top.parent) not in memo:
+            top = top.parent
+        todo, stack = [], [top]
+        while stack:
+            inst = stack.pop()
+            if id(inst) in memo:
+                continue
+            new = Instance.__new__(Instance)
+            memo[id(inst)] = new
+            new.script, new.act = inst.script, inst.act
+            new.dead, new.serial = inst.dead, inst.serial
+            todo.append((inst, new))
+            stack.extend(inst.children)
+        for inst, new in todo:
+            new.parent = None if inst.parent is None else memo[id(inst.parent)]
+            new.children = [memo[id(c)] for c in inst.children]
+        for inst, new in todo:
+            new.m = copy.deepcopy(inst.m, memo)
+        return memo[id(self)]
 
 
 def activate(inst):

@@ -1,0 +1,70 @@
+"""Issue 15 inside Blender: deep event trees survive checkpoints, output
+without newlines stays cheap and bounded, a NaN mark is no Graph Editor edit."""
+
+from __future__ import annotations
+
+import bpy
+
+from script_addon.bridge import session as S
+from test_fcurve_util import run, tick
+
+DEEP = """
+real deepest;
+script s(real d) {
+    if (t == 0 && d < 900) start s(d + 1);
+    if (d > deepest) deepest = d;
+}
+play s(0);
+"""
+
+
+def test_a_900_level_event_tree_survives_checkpoints_and_seeks(addon):
+    sess = run(DEEP)
+    scene = bpy.context.scene
+    scene.frame_set(scene.frame_start + 45)        # past two checkpoints
+    assert sess.error is None, sess.error and sess.error.format()
+    assert sess.checkpoints
+    scene.frame_set(scene.frame_start + 3)         # restores a checkpoint (or the start)
+    scene.frame_set(scene.frame_start + 27)
+    assert sess.error is None, sess.error and sess.error.format()
+    assert sess.rt.G["v_deepest"] == 900.0
+    depth, inst = 0, sess.roots[0]
+    while inst.children:
+        inst = inst.children[0]
+        depth += 1
+    assert depth == 900 and inst.t == 28.0        # t counts on after each activation
+
+
+def test_printing_without_newlines_keeps_the_log_bounded(addon):
+    sess = run('script s() { print("x"); if (t == 199) stop; }\nplay s();')
+    scene = bpy.context.scene
+    scene.frame_set(scene.frame_start + 150)
+    assert sess.error is None
+    assert sess._partial == "x" * 151 and not sess.log
+    big = run('script s() { print("%9000s", "y"); if (t == 99) stop; }\nplay s();',
+              name="big.s")
+    assert big.error is None                       # at frame +150: all its 100 cycles
+    assert len(big._partial) <= S.LOG_WIDTH
+    assert all(len(line) <= S.LOG_WIDTH for line in big.log)
+    assert sum(map(len, big.log)) + len(big._partial) == 9000 * 100
+
+
+def test_a_nan_mark_is_not_taken_for_a_graph_editor_edit(addon):
+    sess = run("""
+        track k;
+        real v;
+        x = 1e308 * 10 - 1e308 * 10;
+        tkinsert(k, 0, x);
+        tkinsert(k, 10, 1);
+        script s() { if (t == 3) tkinsert(k, 10, 5); v = tkget(k, 10, 0); }
+        play s();
+    """)
+    k = sess.rt.G["v_k"]
+    scene = bpy.context.scene
+    scene.frame_set(scene.frame_start + 1)
+    tick()
+    assert not k.refresh() and not k.edited
+    scene.frame_set(scene.frame_start + 5)
+    tick()
+    assert not k.edited
+    assert sess.rt.G["v_v"] == 5.0                 # the program's change took effect
