@@ -17,7 +17,7 @@ package (``bl_ext.<repository>.script_animation`` in Blender).
 
 from __future__ import annotations
 
-from bpy.props import BoolProperty, EnumProperty, FloatProperty, StringProperty
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, StringProperty
 from bpy.types import AddonPreferences
 
 from ..script_addon.bridge import ui_state
@@ -44,6 +44,11 @@ class ScriptAnimPreferences(AddonPreferences):
         name="Time Budget", description="Seconds an activation cycle (or the top level "
                                         "of a program) may run before it is stopped",
         default=10.0, min=0.1, max=3600.0, subtype="TIME_ABSOLUTE", unit="TIME_ABSOLUTE")
+    memory: IntProperty(
+        name="Memory Budget", description="Mebibytes a program's tracks, events, objects "
+                                          "and display lines may hold (0: no limit); "
+                                          "a program past it stops with an error",
+        default=1024, min=0, max=1 << 20)
     trusted: BoolProperty(
         name="Trust Programs Run from the UI",
         description="Let programs started from the Text Editor panel or the console run "
@@ -56,6 +61,7 @@ class ScriptAnimPreferences(AddonPreferences):
         layout.prop(self, "search_paths")
         layout.prop(self, "display")
         layout.prop(self, "budget")
+        layout.prop(self, "memory")
         layout.prop(self, "trusted")
 
 

@@ -33,6 +33,12 @@ def build_parser():
                         "(default 10; 0 disables the runaway guard)")
     p.add_argument("--recursion", type=int, metavar="N",
                    help="maximum depth of nested Script calls (default 2000)")
+    p.add_argument("--memory", metavar="SIZE",
+                   help="memory budget of the program: bytes, or with K, M, G "
+                        "(default 1G; 0 is no limit)")
+    p.add_argument("--output-limit", metavar="SIZE",
+                   help="what the display may write to disk: bytes, or with K, M, G "
+                        "(default 1G; 0 is no limit)")
     p.add_argument("--untrusted", action="store_true",
                    help="sh() does nothing and Python built-ins are not loaded")
     p.add_argument("--builtins", action="append", default=[], metavar="FILE.py",
@@ -104,6 +110,22 @@ def check_limits(args):
             raise UsageError(f"--builtins takes a Python module (FILE.py), not {f}")
 
 
+def size_options(args):
+    """``{"memory": bytes, "output_limit": bytes}`` from --memory, --output-limit."""
+    from .runtime.memory import parse_size
+    out = {}
+    for key, flag in (("memory", "--memory"), ("output_limit", "--output-limit")):
+        text = getattr(args, key, None)
+        if text is None:
+            continue
+        try:
+            out[key] = parse_size(text)
+        except ValueError:
+            raise UsageError(f"{flag} takes a size in bytes, or with K, M or G "
+                             f"(1G, 512M; 0 is no limit), not {text!r}") from None
+    return out
+
+
 def make_runtime(args, out=None, err=None, stdin=None):
     from .runtime.interp import DEFAULT_BUDGET, DEFAULT_RECURSION, Runtime
     check_limits(args)
@@ -116,6 +138,7 @@ def make_runtime(args, out=None, err=None, stdin=None):
         "output": args.output,
         "set": parse_sets(args.set),
         "path": args.path,
+        **size_options(args),
     }
     rt = Runtime(out=out, err=err, stdin=stdin, options=options,
                  trusted=not args.untrusted,
@@ -195,12 +218,14 @@ def main(argv=None, stdin=None, stdout=None, stderr=None):
     except ScriptError as e:
         stderr.write(e.format() + "\n")
         return 1
+    restore_signals = None
     try:
         files = args.files
         if not files:
             if stdin.isatty():
                 return repl(rt, stdin, stdout, stderr)
             files = ["-"]
+        restore_signals = rt.install_signals()
         for f in files:
             if f == "-":
                 rt.current_dir = os.getcwd()
@@ -227,6 +252,9 @@ def main(argv=None, stdin=None, stdout=None, stderr=None):
             rt.close()
         except ScriptError as e:
             stderr.write(e.format() + "\n")
+        finally:
+            if restore_signals is not None:
+                restore_signals()
         stdout.flush()
 
 

@@ -232,7 +232,8 @@ def test_without_preferences_the_defaults_apply(addon):
     assert ui_state.preferences() is ui_state.DEFAULT_PREFERENCES
     settings = ui_state.run_settings(bpy.context.scene)
     assert settings == {"trusted": True, "budget": 10.0,
-                        "options": {"display": "none", "output": None, "path": []}}
+                        "options": {"display": "none", "output": None, "path": [],
+                                        "memory": 1 << 30}}
 
 
 def test_preferences_reach_the_programs(prefs, tmp_path):
@@ -265,12 +266,25 @@ def test_preferences_reach_the_programs(prefs, tmp_path):
 
 def test_preferences_draw(prefs):
     layout = Layout()
-    names = ("search_paths", "display", "budget", "trusted")
+    names = ("search_paths", "display", "budget", "memory", "trusted")
     proxy = types.SimpleNamespace(layout=layout, bl_rna=prefs.bl_rna,
                                   **{n: getattr(prefs, n) for n in names})
     type(prefs).draw(proxy, bpy.context)
-    assert [e[1] for e in layout.log if e[0] == "prop"] == ["search_paths", "display",
-                                                           "budget", "trusted"]
+    assert [e[1] for e in layout.log if e[0] == "prop"] == list(names)
+
+
+def test_the_memory_budget_preference_reaches_the_programs(prefs):
+    assert prefs.memory == 1024
+    prefs.memory = 1
+    settings = ui_state.run_settings(bpy.context.scene)
+    assert settings["options"]["memory"] == 1 << 20
+    text = new_text("mem.s", "track k;\nfor (i = 0; ; i++) tkinsert(k, i, 1);\n")
+    with bpy.context.temp_override(**text_editor(text)):
+        with pytest.raises(RuntimeError, match="memory budget of 1 MiB exceeded by track 'k'"):
+            bpy.ops.script_anim.run_text()
+    sess = S.SESSIONS["mem.s"]
+    assert sess.error is not None and sess.error.line == 2
+    assert bpy.context.scene is not None       # Blender goes on
 
 
 def test_values_changed_behind_the_panel_are_taken_over_after_undo(speed):

@@ -227,11 +227,9 @@ class Curve:
     def __len__(self):
         return len(self.x)
 
-    def same(self, other):
-        # a NaN mark reads back as NaN: that is no edit by the user
-        return other is not None and all(
-            np.array_equal(getattr(self, a), getattr(other, a), equal_nan=True)
-            for a in self.__slots__)
+    def same(self, other):  # NaN equals NaN here: a NaN mark reads back as NaN
+        return other is not None and all(np.array_equal(
+            getattr(self, a), getattr(other, a), equal_nan=True) for a in self.__slots__)
 
     def sorted(self):
         """Sorted by frame, one keyframe per frame (the last of equal ones)."""

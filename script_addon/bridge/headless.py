@@ -187,8 +187,9 @@ def _save_program_text(sess, scene):
 def render_main(args, stdout, stderr):
     """The ``--render`` mode of the terminal interpreter; returns the exit status."""
     from .. import bridge
-    from ..cli import parse_sets
+    from ..cli import check_limits, parse_sets, size_options
 
+    check_limits(args)
     if len(args.files) != 1 or args.files[0] == "-":
         raise UsageError("--render takes exactly one program file")
     path = os.path.abspath(args.files[0])
@@ -208,6 +209,7 @@ def render_main(args, stdout, stderr):
         "set": parse_sets(args.set),
         "path": list(args.path),
         "builtins": list(args.builtins),
+        **size_options(args),
     }
     bridge.register()
     try:

@@ -51,7 +51,7 @@ DISPLAYS = (
 )
 #: Preferences when the add-on's preferences cannot be found (tests, scripts).
 DEFAULT_PREFERENCES = types.SimpleNamespace(search_paths="", display="NONE",
-                                            budget=10.0, trusted=True)
+                                            budget=10.0, trusted=True, memory=1024)
 #: The add-on's package name, set by operators/preferences.py on register.
 PREFERENCES_ID = None
 
@@ -396,7 +396,8 @@ def run_settings(scene, context=None):
     kind = display_kind(scene, prefs)
     paths = [bpy.path.abspath(p.strip()) for p in (prefs.search_paths or "").split(os.pathsep)
              if p.strip()]
-    options = {"display": kind, "output": output_path(scene, kind), "path": paths}
+    options = {"display": kind, "output": output_path(scene, kind), "path": paths,
+               "memory": int(getattr(prefs, "memory", 1024)) << 20}
     return {"trusted": bool(prefs.trusted), "budget": float(prefs.budget), "options": options}
 
 

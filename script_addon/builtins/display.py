@@ -18,6 +18,7 @@ import math
 
 from ..devices import close_display, open_display
 from ..errors import ScriptRuntimeError
+from ..runtime.memory import SEGMENT_BYTES
 from ..view.pipeline import view_of
 from ..view.wireframe import wireframe_segments
 from .registry import builtin
@@ -29,6 +30,13 @@ def _muted(rt) -> bool:
     """Is the display muted (re-run cycles inside Blender)?"""
     mute = (getattr(rt, "options", None) or {}).get("mute_display")
     return bool(mute() if callable(mute) else mute)
+
+
+def _hold(rt, dev):
+    """Tell the memory budget how many lines the display holds now."""
+    memory = getattr(rt, "memory", None)
+    if memory is not None:
+        memory.hold("display", dev.segments * SEGMENT_BYTES, "the lines on the display")
 
 
 def _device(rt, name):
@@ -49,7 +57,9 @@ def initdisplay(rt):
     if dev is not None and not dev.closed:
         dev.clear()
     else:
-        open_display(rt)
+        dev = open_display(rt)
+        dev.output_budget = getattr(rt, "output_budget", None)
+    _hold(rt, dev)
     return 0.0
 
 
@@ -57,7 +67,9 @@ def initdisplay(rt):
 def cleardisplay(rt):
     if _muted(rt):
         return 0.0
-    _device(rt, "cleardisplay").clear()
+    dev = _device(rt, "cleardisplay")
+    dev.clear()
+    _hold(rt, dev)
     return 0.0
 
 
@@ -65,7 +77,9 @@ def cleardisplay(rt):
 def flushdisplay(rt):
     if _muted(rt):
         return 0.0
-    _device(rt, "flushdisplay").flush()
+    dev = _device(rt, "flushdisplay")
+    dev.flush()
+    _hold(rt, dev)
     return 0.0
 
 
@@ -87,6 +101,7 @@ def displayline(rt, x0, y0, x1, y1):
     if not all(math.isfinite(v) for v in (x0, y0, x1, y1)):
         raise ScriptRuntimeError("displayline: coordinates must be finite numbers")
     dev.line(x0, y0, x1, y1)
+    _hold(rt, dev)
     return 0.0
 
 
@@ -101,4 +116,5 @@ def displayobj(rt, name):
         raise ScriptRuntimeError(f"displayobj: no object named {name!r}")
     segs = wireframe_segments(view_of(rt), world.geometry(name))
     dev.lines(segs)
+    _hold(rt, dev)
     return 0.0

@@ -5,21 +5,31 @@ display built-ins."""
 
 from __future__ import annotations
 
+from ..runtime.memory import NODE_BYTES
 from .registry import builtin
 
 GROUP = "objects"
+
+
+def _hold(rt, what):
+    """Tell the memory budget how many object nodes the world holds now."""
+    memory = getattr(rt, "memory", None)
+    if memory is not None:
+        memory.hold("objects", len(rt.world) * NODE_BYTES, what)
 
 
 @builtin("ldobj", "s", "Load a compound object NAME.obj (or a primitive NAME.prm); "
          "loading it again from the same file does nothing.", GROUP)
 def ldobj(rt, name):
     rt.world.ldobj(name, rt.find_data)
+    _hold(rt, f"loading '{name}'")
     return 0.0
 
 
 @builtin("delobj", "s", "Delete an object and everything attached below it.", GROUP)
 def delobj(rt, name):
     rt.world.delobj(name)
+    _hold(rt, "")
     return 0.0
 
 
@@ -33,6 +43,7 @@ def aliasobj(rt, old, new):
          "(parts are named NEW.PART).", GROUP)
 def cpyobj(rt, name, new):
     rt.world.cpyobj(name, new)
+    _hold(rt, f"copying '{name}'")
     return 0.0
 
 
@@ -40,6 +51,7 @@ def cpyobj(rt, name, new):
          "given objects as its children.", GROUP)
 def groupobj(rt, joint, *objs):
     rt.world.groupobj(joint, *objs)
+    _hold(rt, f"the joint '{joint}'")
     return 0.0
 
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 import os
 
 from ..errors import ScriptRuntimeError
+from ..runtime.memory import MARK_BYTES, track_bytes
 from ..tracks.interp import accmotion_value, linear_value, mkspline as _mkspline, \
     spline_value
 from ..tracks.track import Track
@@ -27,6 +28,13 @@ def as_track(k) -> Track:
     what = "a number" if isinstance(k, float) else \
         "a string" if isinstance(k, str) else "an event"
     raise ScriptRuntimeError(f"expected a track, got {what}")
+
+
+def hold(rt, trk, extra=0):
+    """Tell the memory budget what ``trk`` holds (``extra``: what it is about to)."""
+    memory = getattr(rt, "memory", None)
+    if memory is not None:
+        memory.hold(("track", id(trk)), track_bytes(trk) + extra, f"track '{trk.name}'")
 
 
 def save_path(rt, name: str) -> str:
@@ -51,7 +59,9 @@ def tkload(rt, trk, name):
     trk = as_track(trk)
     path = rt.find_data(name, ".trk")
     marks, n = read_trk(path)          # parses the whole file first
+    hold(rt, trk, len(marks) * (MARK_BYTES + 8 * max(1, n)) - track_bytes(trk))
     trk.replace_all(marks, n)
+    hold(rt, trk)
     return float(len(marks))
 
 
@@ -76,12 +86,19 @@ def tklast(rt, trk):
 @builtin("tkinsert", "k r r*", "Create the mark at key with the given values, or "
          "replace the mark with that key; returns the key.", GROUP)
 def tkinsert(rt, trk, key, *values):
-    return as_track(trk).insert(key, values)
+    trk = as_track(trk)
+    hold(rt, trk, MARK_BYTES + 8 * len(values))
+    key = trk.insert(key, values)
+    hold(rt, trk)
+    return key
 
 
 @builtin("tkdelete", "k r", "Remove the mark at exactly key; returns the key.", GROUP)
 def tkdelete(rt, trk, key):
-    return as_track(trk).delete(key)
+    trk = as_track(trk)
+    key = trk.delete(key)
+    hold(rt, trk)
+    return key
 
 
 @builtin("tkprev", "k r", "Key of the nearest mark before key, else the first key.",

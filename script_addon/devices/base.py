@@ -9,7 +9,10 @@ them. ``close`` emits a last frame if something was drawn or erased since the
 last flush, then releases the output.
 
 Subclasses implement ``_erase()``, ``_draw(segs)`` (the segments added since the
-last flush, an (m, 4) float array, already clipped), ``_emit()`` and ``_finish()``.
+last flush, an (m, 4) float array, already clipped), ``_emit()``, ``_finish()``
+and ``frame_bytes()`` (what the next ``_emit`` writes). ``segments`` counts the
+lines the device holds in memory (for the memory budget); ``output_budget``,
+when set, is charged with every frame before it is written (``--output-limit``).
 """
 
 from __future__ import annotations
@@ -29,10 +32,13 @@ class Device:
     """Base class; see the module docstring."""
 
     kind = "none"
+    keeps_screen = False         # True: the lines stay in memory until a clear
 
     def __init__(self):
         self.frames = 0          # frames emitted so far
         self.closed = False
+        self.segments = 0        # lines held in memory
+        self.output_budget = None
         self._pending = []       # clipped (m, 4) arrays not yet drawn
         self._dirty = False      # drawn or erased since the last flush
 
@@ -44,6 +50,7 @@ class Device:
         """Erase the screen."""
         self._check()
         self._pending = []
+        self.segments = 0
         self._erase()
         self._dirty = True
 
@@ -62,6 +69,7 @@ class Device:
         _, a, b = clip_box(segs[:, :2], segs[:, 2:], _LO, _HI)
         if len(a):
             self._pending.append(np.hstack([a, b]))
+            self.segments += len(a)
             self._dirty = True
 
     def flush(self):
@@ -71,6 +79,10 @@ class Device:
             batch = np.concatenate(self._pending)
             self._pending = []
             self._draw(batch)
+        if not self.keeps_screen:
+            self.segments = 0
+        if self.output_budget is not None:
+            self.output_budget.spend(self.frame_bytes())
         self._emit()
         self.frames += 1
         self._dirty = False
@@ -87,6 +99,9 @@ class Device:
             self._finish()
 
     # hooks --------------------------------------------------------------
+
+    def frame_bytes(self):
+        return 0
 
     def _erase(self):
         pass

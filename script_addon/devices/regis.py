@@ -69,6 +69,7 @@ class RegisDevice(Device):
     """ReGIS frames written through ``write(text)``; ``finish()`` runs at close."""
 
     kind = "regis"
+    keeps_screen = True
 
     def __init__(self, write, finish=None, flush=None):
         super().__init__()
@@ -89,6 +90,9 @@ class RegisDevice(Device):
     def frame_text(self) -> str:
         """The text of the frame the next flush writes."""
         return ENTER + ERASE + "".join(self._screen) + LEAVE + "\n"
+
+    def frame_bytes(self):
+        return len(ENTER) + len(ERASE) + sum(map(len, self._screen)) + len(LEAVE) + 1
 
     def _emit(self):
         self._write(self.frame_text())

@@ -124,6 +124,9 @@ def frame_path(output, n) -> str:
     return os.path.join(output, f"frame_{n:04d}.xbm")
 
 
+_SIZES = {}                 # length of an XBM frame's name -> bytes of the file
+
+
 class VS100Device(Device):
     """The VS100 raster; each flush writes the next XBM frame file."""
 
@@ -148,6 +151,12 @@ class VS100Device(Device):
 
     def _draw(self, segs):
         draw_segments(self.raster, segs)
+
+    def frame_bytes(self):
+        name = c_name(frame_path(self.output, self.frames + 1))
+        if _SIZES.get(len(name)) is None:     # the text's size depends on the name only
+            _SIZES[len(name)] = len(xbm_text(np.zeros_like(self.raster), name))
+        return _SIZES[len(name)]
 
     def _emit(self):
         path = frame_path(self.output, self.frames + 1)

@@ -12,19 +12,22 @@ from __future__ import annotations
 
 import itertools
 
+from .memory import INSTANCE_BYTES
+
 _serial = itertools.count(1)
 
 
 class ScriptDef:
     """A compiled script: its activation function, constructor and memory layout."""
 
-    __slots__ = ("name", "act", "new", "layout")
+    __slots__ = ("name", "act", "new", "layout", "memory")
 
-    def __init__(self, name, act, new, layout):
+    def __init__(self, name, act, new, layout, memory=None):
         self.name = name
         self.act = act
         self.new = new
         self.layout = layout
+        self.memory = memory        # the session's memory Budget (or None)
 
     def __repr__(self):
         return f"<script {self.name}>"
@@ -55,11 +58,16 @@ class Instance:
     def kill(self):
         """Stop this instance and all its descendants."""
         stack = [self]
+        freed = 0
         while stack:
             inst = stack.pop()
             if not inst.dead:
                 inst.dead = True
+                freed += _size(inst)
                 stack.extend(inst.children)
+        memory = self.script.memory
+        if memory is not None:
+            memory.release(freed, "events")
 
     def is_within(self, other):
         """True if this instance is ``other`` or one of its descendants."""
@@ -127,8 +135,21 @@ def _children(inst):
         inst.children = [c for c in ch if not c.dead]
 
 
+def _size(inst):
+    return INSTANCE_BYTES + 16 * len(inst.m)
+
+
+def held_bytes(root):
+    """The memory budget's estimate of the live instances under ``root``."""
+    return sum(_size(inst) for inst, _ in walk(root))
+
+
 def start(parent, script, *args):
     """``start script(args)`` executed by ``parent``: a new child instance."""
+    memory = script.memory
+    if memory is not None:
+        memory.charge(INSTANCE_BYTES + 16 * len(script.layout.names),
+                      f"starting script {script.name}", "events")
     inst = Instance(script, script.new(*args), parent)
     if parent is not None:
         parent.children.append(inst)

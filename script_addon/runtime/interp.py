@@ -28,6 +28,7 @@ from ..lang.compiler import Compiler, stack_depth
 from ..lang.parser import parse
 from ..lang.symbols import CONSTANTS, DEFAULTS, Symbols
 from . import events
+from .memory import DEFAULT_MEMORY, DEFAULT_OUTPUT, Budget, OutputBudget
 from .userlib import USER_BUILTINS, load_user_builtins
 from .watchdog import Watchdog
 
@@ -104,6 +105,7 @@ class Runtime:
         self.capture_sh = out is not None
         self.interrupted = False
         self._interrupts = 0
+        self._in_play = False
         self._warned = set()
         self._builtin_files = set()   # real paths of loaded user built-in modules
         self.symbols = Symbols()
@@ -112,6 +114,8 @@ class Runtime:
         self.sources = {}            # filename -> source text (for carets)
         self.descriptions = {}       # (filename, line, col) -> "sqrt()"
         self.watchdog = Watchdog()
+        self.memory = Budget(self.options.get("memory", DEFAULT_MEMORY))
+        self.output_budget = OutputBudget(self.options.get("output_limit", DEFAULT_OUTPUT))
         self.roots = []              # root instances of plays (Blender keeps them)
         self.play_hook = None        # Blender: bind instead of running cycles
         self.frames_played = 0
@@ -313,7 +317,7 @@ class Runtime:
         for layout in unit.scripts:
             G["s_" + layout.name] = events.ScriptDef(
                 layout.name, G.pop("_S_act_" + layout.name), G.pop("_S_new_" + layout.name),
-                layout)
+                layout, self.memory)
         self._unit = G.pop("_S_unit")
 
     def _exec_unit(self):
@@ -366,6 +370,7 @@ class Runtime:
         self.interrupted = False         # intr() is 0 again; a pending signal stays
         restore = self._install_signals()
         count = 0
+        self._in_play = True
         try:
             while not root.dead:
                 if limit is not None and count >= limit:
@@ -380,7 +385,10 @@ class Runtime:
                 if hook:
                     hook(self, root, count)
         finally:
+            self._in_play = False
             restore()
+            if not root.dead:           # a tree cut short by --frames holds nothing now
+                self.memory.release(events.held_bytes(root), "events")
         return count
 
     def cycle(self, root):
@@ -389,6 +397,11 @@ class Runtime:
             self.watchdog.arm(self.budget)
             events.activate(root)
         self.call_guarded(one)
+
+    def install_signals(self):
+        """The terminal program: SIGINT and SIGTERM are the session's for its
+        whole run (not only during plays); returns the function that undoes it."""
+        return self._install_signals()
 
     def _install_signals(self):
         import threading
@@ -412,11 +425,12 @@ class Runtime:
         return restore
 
     def _note_signal(self, signum):
-        """SIGINT/SIGTERM: the first makes intr() 1 and stays pending (no play
-        resets it); a second one while it is pending ends the program at once."""
+        """SIGINT/SIGTERM: the first during a play makes intr() 1 and stays
+        pending (no play resets it); a second one while it is pending, or one
+        outside a play (no script can see it), ends the program at once."""
         self._interrupts += 1
         self.interrupted = True
-        if self._interrupts >= 2:
+        if self._interrupts >= 2 or not self._in_play:
             raise ProgramInterrupted(signum)
 
     def clear_interrupts(self):
@@ -466,6 +480,13 @@ class Runtime:
         return err
 
     def _translate(self, e):
+        try:
+            return self._translate_located(e)
+        except MemoryError:             # no memory left even for the message
+            err = ScriptRuntimeError("out of memory")
+            return err
+
+    def _translate_located(self, e):
         frames = self._script_frames(e.__traceback__)
         desc = ""
         if frames:
@@ -488,7 +509,8 @@ class Runtime:
         elif isinstance(e, TypeError):
             msg = f"wrong type of argument{where}"
         elif isinstance(e, MemoryError):
-            msg = "out of memory"
+            msg = "out of memory (lower what the program keeps, or set --memory lower " \
+                  "so that it stops first)"
         else:
             msg = f"internal error{where}: {type(e).__name__}: {e}"
         err = ScriptRuntimeError(msg)
@@ -519,6 +541,7 @@ class Runtime:
         self.G.update(user)
         self.roots = roots
         self.view = view
+        self.memory.hold("events", sum(events.held_bytes(r) for r in roots), "")
         if world is not None:
             self._world.restore(world)
 

@@ -1,0 +1,107 @@
+"""Memory and disk budgets: accounting where a program allocates.
+
+A Script program can only grow memory through a few things: the marks of its
+tracks, the instances of its event trees, the nodes of its object world, the
+lines on its display's screen and the output it keeps (Blender's log). Each
+of those places tells the session's :class:`Budget` how many bytes it holds
+(``hold(key, nbytes, what)``, an estimate per item, not a measurement), and
+the budget refuses, with a Script error at the call that asked for more, once
+the total would pass its limit. No process limit is set, so exceeding the
+budget never kills Blender: the program stops with an error, and Blender goes
+on.
+
+The display's output to disk has a budget of its own (``--output-limit``):
+the bytes every frame writes are counted before it is written.
+
+Sizes on the command line and in the preferences: a whole number of bytes,
+or with a suffix ``K``, ``M``, ``G`` (powers of 1024); ``0`` means no limit.
+"""
+
+from __future__ import annotations
+
+import re
+
+from ..errors import ScriptRuntimeError
+
+GiB = 1 << 30
+DEFAULT_MEMORY = GiB        # what a program's tracks, events, objects, screen hold
+DEFAULT_OUTPUT = GiB        # what its display writes to disk
+
+MARK_BYTES = 96             # one track mark, plus 8 per value
+INSTANCE_BYTES = 256        # one script instance, plus 16 per memory slot
+NODE_BYTES = 1024           # one object node (matrices, names, events)
+SEGMENT_BYTES = 64          # one line on the display's screen
+
+_SIZE = re.compile(r"\s*(\d+(?:\.\d*)?)\s*([kKmMgGtT]?)(?:i?[bB])?\s*\Z")
+_UNITS = {"": 1, "k": 1 << 10, "m": 1 << 20, "g": 1 << 30, "t": 1 << 40}
+
+
+def parse_size(text) -> int:
+    """``"512M"`` -> 536870912; raises ValueError for what is not a size."""
+    m = _SIZE.match(str(text))
+    if not m:
+        raise ValueError(text)
+    value = float(m.group(1)) * _UNITS[m.group(2).lower()]
+    if value >= 1 << 62:
+        raise ValueError(text)
+    return int(value)
+
+
+def format_size(n) -> str:
+    for unit, size in (("GiB", 1 << 30), ("MiB", 1 << 20), ("KiB", 1 << 10)):
+        if n >= size:
+            return f"{n / size:g} {unit}"
+    return f"{n} bytes"
+
+
+class Budget:
+    """Bytes held by the program, by what holds them; ``limit`` 0 is no limit."""
+
+    def __init__(self, limit=DEFAULT_MEMORY, option="--memory"):
+        self.limit = int(limit or 0)
+        self.option = option
+        self.used = 0
+        self._held = {}
+
+    def hold(self, key, nbytes, what):
+        """``key`` now holds ``nbytes`` (more or fewer than before)."""
+        old = self._held.get(key, 0)
+        if nbytes > old and self.limit and self.used - old + nbytes > self.limit:
+            raise ScriptRuntimeError(
+                f"memory budget of {format_size(self.limit)} exceeded by {what} "
+                f"(raise it with {self.option})")
+        self.used += nbytes - old
+        if nbytes:
+            self._held[key] = nbytes
+        else:
+            self._held.pop(key, None)
+
+    def charge(self, nbytes, what, key="misc"):
+        """``key`` holds ``nbytes`` more."""
+        self.hold(key, self._held.get(key, 0) + nbytes, what)
+
+    def release(self, nbytes, key="misc"):
+        self.hold(key, max(0, self._held.get(key, 0) - nbytes), "")
+
+    def held(self, key) -> int:
+        return self._held.get(key, 0)
+
+
+class OutputBudget:
+    """Bytes the display has written to disk; ``limit`` 0 is no limit."""
+
+    def __init__(self, limit=DEFAULT_OUTPUT):
+        self.limit = int(limit or 0)
+        self.written = 0
+
+    def spend(self, nbytes):
+        if self.limit and self.written + nbytes > self.limit:
+            raise ScriptRuntimeError(
+                f"display output limit of {format_size(self.limit)} reached: this frame "
+                f"would write {nbytes} more bytes (raise it with --output-limit)")
+        self.written += nbytes
+
+
+def track_bytes(track) -> int:
+    n = len(track)
+    return n * (MARK_BYTES + 8 * max(1, track.nvalues)) if n else 0

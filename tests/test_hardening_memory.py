@@ -1,0 +1,154 @@
+"""Issue 15, memory and disk: what a program holds and what its display writes
+are budgeted; past a budget the program stops with a Script error at the line
+that asked for more, and the session goes on."""
+
+import io
+import os
+import textwrap
+
+import pytest
+
+from script_addon.builtins.registry import Builtin, parse_sig
+from script_addon.cli import main
+from script_addon.errors import ScriptError
+from script_addon.runtime.interp import Runtime
+from script_addon.runtime.memory import Budget, parse_size
+
+MiB = 1 << 20
+
+
+def cli(argv):
+    out, err = io.StringIO(), io.StringIO()
+    rc = main(list(argv), stdin=io.StringIO(""), stdout=out, stderr=err)
+    return rc, out.getvalue(), err.getvalue()
+
+
+def runtime(memory=MiB, **options):
+    out = []
+    return Runtime(out=out.append, options=dict(memory=memory, **options)), out
+
+
+def error_of(rt, src):
+    with pytest.raises(ScriptError) as info:
+        rt.run_source(textwrap.dedent(src).lstrip("\n"), "m.s")
+    return info.value
+
+
+def test_a_track_that_grows_without_end_stops_at_the_budget():
+    rt, _ = runtime()
+    err = error_of(rt, '''
+        track k;
+        for (i = 0; ; i++) tkinsert(k, i, 1, 2, 3);
+    ''')
+    assert err.line == 2 and "memory budget of 1 MiB exceeded by track 'k'" in err.message
+    assert "--memory" in err.message
+    assert rt.memory.used <= MiB
+    rt.run_source('tkdelete(k, 0);\nprint("%g", tkkey(k));', "after.s")   # goes on
+
+
+def test_marks_given_back_are_budget_again():
+    rt, out = runtime()
+    rt.run_source(textwrap.dedent('''
+        track k;
+        for (i = 0; i < 50000; i++) { tkinsert(k, i, 1); tkdelete(k, i); }
+        print("%g", i);
+    '''), "m.s")
+    assert out == ["50000"] and rt.memory.used == 0
+
+
+def test_an_event_tree_that_doubles_every_cycle_stops_at_the_budget():
+    rt, _ = runtime()
+    err = error_of(rt, '''
+        script s() { if (t == 1) { start s(); start s(); } }
+        play s();
+    ''')
+    assert err.line == 1 and "exceeded by starting script s" in err.message
+    assert err.context.startswith("in script s")
+
+
+def test_stopped_instances_are_budget_again():
+    rt, out = runtime()
+    rt.run_source(textwrap.dedent('''
+        script kid() { stop; }
+        script s() real j; { for (j = 0; j < 20; j++) start kid(); if (t == 3) stop; }
+        for (i = 0; i < 300; i++) play s();
+        print("done");
+    '''), "m.s")
+    assert out == ["done"] and rt.memory.used == 0
+
+
+def test_plays_cut_short_by_frames_hold_nothing_afterwards():
+    rt, out = runtime(frames=2)
+    rt.run_source("script s() { if (t == 1) start s(); }\nscript r() { if (t == 0) start s(); }\n"
+                  "for (i = 0; i < 3000; i++) play r();\nprint(\"ok\");", "m.s")
+    assert out == ["ok"] and rt.memory.used == 0
+
+
+def test_lines_drawn_without_end_stop_at_the_budget():
+    rt, _ = runtime(display="none")
+    err = error_of(rt, '''
+        initdisplay();
+        for (;;) displayline(0, 0, 100, 100);
+    ''')
+    assert err.line == 2 and "exceeded by the lines on the display" in err.message
+
+
+def test_a_cleared_screen_is_budget_again():
+    rt, out = runtime(display="regis", output=os.devnull, output_limit=0)
+    rt.run_source(textwrap.dedent('''
+        initdisplay();
+        for (i = 0; i < 40000; i++) { displayline(0, 0, i % 600, 100); cleardisplay(); }
+        print("%g", i);
+    '''), "m.s")
+    assert out == ["40000"]
+    rt.close()
+
+
+@pytest.mark.parametrize("display,output", [("vs100", "frames"), ("regis", "o.rgs")])
+def test_display_output_stops_at_the_output_limit(tmp_path, display, output):
+    prog = tmp_path / "f.s"
+    prog.write_text("initdisplay();\ndisplayline(0, 0, 100, 100);\nfor (;;) flushdisplay();\n")
+    target = tmp_path / output
+    rc, out, err = cli(["--display", display, "--output", str(target),
+                        "--output-limit", "2M", str(prog)])
+    assert rc == 1 and f"{prog}:3:10: error: display output limit of 2 MiB" in err
+    assert "--output-limit" in err and "Traceback" not in err
+    size = sum(f.stat().st_size for f in tmp_path.rglob("*") if f.is_file() and f != prog)
+    assert MiB < size <= 2 * MiB                # a VS100 frame is 734505 bytes
+
+
+def test_the_memory_option(tmp_path):
+    prog = tmp_path / "t.s"
+    prog.write_text("track k;\nfor (i = 0; i < 20000; i++) tkinsert(k, i, 1);\n"
+                    'print("%g\\n", i);\n')
+    assert cli(["--memory", "1M", str(prog)])[0] == 1
+    assert cli(["--memory", "0", str(prog)])[:2] == (0, "20000\n")
+    assert cli(["--memory", "64M", str(prog)])[:2] == (0, "20000\n")
+    for bad in ("lots", "-1", "1X", "nan", "99999999999T"):
+        rc, _, err = cli(["--memory", bad, str(prog)])
+        assert rc == 2 and "--memory takes a size" in err
+    rc, _, err = cli(["--output-limit", "x", str(prog)])
+    assert rc == 2 and "--output-limit takes a size" in err
+
+
+def test_sizes():
+    assert parse_size("0") == 0 and parse_size("1G") == 1 << 30
+    assert parse_size("512M") == 512 * MiB and parse_size("2KiB") == 2048
+    assert parse_size("1.5k") == 1536 and parse_size("100") == 100
+    b = Budget(100)
+    b.hold("a", 60, "a")
+    with pytest.raises(ScriptError):
+        b.hold("b", 50, "b")
+    b.hold("a", 10, "a")                      # fewer is always allowed
+    b.hold("b", 50, "b")
+    assert b.used == 60
+
+
+def test_python_running_out_of_memory_is_a_script_error_at_the_call():
+    rt, _ = runtime()
+
+    def greedy():
+        raise MemoryError()
+    rt.add_builtin(Builtin("greedy", "", "", greedy, "user", "r", False, parse_sig("")))
+    err = error_of(rt, "x = 1;\nx = greedy();")
+    assert err.line == 2 and err.message.startswith("out of memory")
