@@ -6,6 +6,7 @@ import signal
 import subprocess
 import sys
 import textwrap
+import threading
 import time
 
 import pytest
@@ -136,3 +137,71 @@ def test_unregister_gives_sigalrm_back():
         assert signal.getsignal(signal.SIGALRM) is mine
     finally:
         signal.signal(signal.SIGALRM, old)
+
+
+def _swallow_once(wd, box):
+    """Spin until a timeout comes; drop the first one (as Python drops an
+    exception raised in a gc callback), then wait for it to come again."""
+    end = time.monotonic() + 10
+    try:
+        while time.monotonic() < end:
+            try:
+                while not box["swallowed"] and time.monotonic() < end:
+                    pass
+            except W._Timeout:
+                box["swallowed"] += 1
+        box["again"] = False
+    except W._Timeout:
+        box["again"] = True
+    finally:
+        wd.disarm()
+
+
+def test_a_timeout_lost_on_its_way_comes_again():
+    wd, box = W.Watchdog(), {"swallowed": 0}
+    wd.arm(0.05)
+    _swallow_once(wd, box)
+    assert box == {"swallowed": 1, "again": True}
+    assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)
+
+
+def test_a_timeout_lost_on_its_way_comes_again_in_other_threads():
+    wd, box = W.Watchdog(), {"swallowed": 0}
+
+    def body():
+        wd.arm(0.05)
+        _swallow_once(wd, box)
+    th = threading.Thread(target=body)
+    th.start()
+    th.join(20)
+    assert box == {"swallowed": 1, "again": True}
+
+
+def test_a_dropped_timeout_prints_nothing(capsys):
+    W._Alarm.install()
+    unraisable = type("U", (), {"exc_type": W._Timeout, "exc_value": W._Timeout(),
+                                "exc_traceback": None, "err_msg": None, "object": None})
+    sys.unraisablehook(unraisable)
+    assert capsys.readouterr().err == ""
+
+
+def test_a_program_under_gc_pressure_still_meets_its_budget(tmp_path):
+    # gc callbacks that take time: many alarms land inside them, where Python
+    # drops the exception; the guard raises it again until it is caught
+    lib = tmp_path / "gclib.py"
+    lib.write_text(textwrap.dedent('''
+        import gc, time
+        def _slow(phase, info):
+            end = time.perf_counter() + 0.002
+            while time.perf_counter() < end:
+                pass
+        gc.callbacks.append(_slow)
+        def churn(n):
+            junk = [[i] for i in range(int(n))]
+            return len(junk)
+    '''))
+    r = run_sub('''
+        for (;;) churn(3000);
+    ''', tmp_path, "--budget", "0.3", "--builtins", str(lib))
+    assert r.returncode == 1 and "time budget of 0.3 s exceeded" in r.stderr, r.stderr
+    assert "Exception ignored" not in r.stderr and "Traceback" not in r.stderr

@@ -339,6 +339,7 @@ class Runtime:
         except _Play:
             return None
         except ScriptTimeout as e:
+            self.watchdog.disarm()       # first: the guard raises again until disarmed
             raise self._translate(e) from None
         except ScriptError as e:
             raise self._locate(e, e) from None

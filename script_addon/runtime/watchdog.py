@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import ctypes
 import signal
+import sys
 import threading
 import time
 
@@ -30,6 +31,7 @@ _set_async_exc = ctypes.PYFUNCTYPE(ctypes.c_int, ctypes.c_ulong, ctypes.py_objec
 _clear_async_exc = ctypes.PYFUNCTYPE(ctypes.c_int, ctypes.c_ulong, ctypes.c_void_p)(
     ("PyThreadState_SetAsyncExc", ctypes.pythonapi))
 POLL = 0.02
+REFIRE = 0.1     # a timeout swallowed on its way (a gc callback) is raised again
 HAS_TIMER = hasattr(signal, "setitimer") and hasattr(signal, "SIGALRM")
 
 
@@ -44,12 +46,16 @@ class _Alarm:
     armed = None           # the Watchdog whose timer is running
     previous = None        # the handler that was installed before ours
     installed = False
+    hook = None            # sys.unraisablehook before ours
 
     @classmethod
     def install(cls):
         if not cls.installed:
             cls.previous = signal.signal(signal.SIGALRM, cls.handler)
             cls.installed = True
+            if cls.hook is None:
+                cls.hook = sys.unraisablehook
+                sys.unraisablehook = _quiet_unraisable
 
     @classmethod
     def uninstall(cls):
@@ -66,17 +72,30 @@ class _Alarm:
             return
         cls.installed = False
         cls.previous = None
+        if cls.hook is not None and sys.unraisablehook is _quiet_unraisable:
+            sys.unraisablehook = cls.hook
+        cls.hook = None
 
     @classmethod
     def handler(cls, signum, frame):
         wd = cls.armed
         if wd is not None and wd.active and time.monotonic() >= wd.deadline - 0.001:
-            wd.active = False
-            cls.armed = None
+            # stay armed: if the exception is lost on its way (raised inside a
+            # gc callback or a __del__, where Python drops it), it comes again
+            # until the guard's caller has caught it and disarmed
+            signal.setitimer(signal.ITIMER_REAL, REFIRE)
             raise _Timeout()
         prev = cls.previous
         if callable(prev):
             prev(signum, frame)
+
+
+def _quiet_unraisable(unraisable):
+    """A timeout dropped by Python (in a gc callback) is raised again: say nothing."""
+    if isinstance(unraisable.exc_value, _Timeout):
+        return
+    hook = _Alarm.hook or sys.__unraisablehook__
+    hook(unraisable)
 
 
 def restore_signal():
@@ -168,10 +187,12 @@ class Watchdog:
             while self.active and not self._timer:
                 time.sleep(POLL)
                 with self._lock:
-                    if (self.active and not self._timer and not self.fired
-                            and time.monotonic() > self.deadline):
+                    now = time.monotonic()
+                    if (self.active and not self._timer and now > self.deadline):
+                        # sent again every REFIRE seconds until disarmed: one
+                        # raised where Python drops exceptions is not the end
                         self.fired = True
-                        self.active = False
+                        self.deadline = now + REFIRE
                         _set_async_exc(self._tid, _Timeout)
 
     def consume(self):
