@@ -18,6 +18,7 @@ import bpy
 from bpy.types import Panel
 
 from ..script_addon.bridge import session as S
+from ..script_addon.bridge import ui_state
 from ..script_addon.runtime import events as _events
 
 LOG_LINES = 12
@@ -31,6 +32,10 @@ def operator_available(idname):
         return name in dir(getattr(bpy.ops, module))
     except Exception:  # noqa: BLE001
         return False
+
+
+def _trust_from_ui(context):
+    return bool(getattr(ui_state.preferences(context), "trusted", True))
 
 
 def session_of_text(text):
@@ -54,6 +59,28 @@ def status_lines(sess, scene):
         lines.append("Ran; no play is bound to the timeline")
     if sess.rt.interrupted:
         lines.append("Stop requested: interrupt() is 1")
+    return lines
+
+
+def untrusted_lines(sess, trust_from_ui=True):
+    """What a user must know when a program stopped because its Python
+    built-ins were not loaded (a .blend opened with Auto Run off), or []."""
+    if sess is None or sess.rt is None or sess.error is None or sess.trusted:
+        return []
+    skipped = getattr(sess.rt, "skipped_builtins", [])
+    if not skipped or "undeclared function" not in sess.error.message:
+        return []
+    import os
+    names = ", ".join(sorted({os.path.basename(p) for p in skipped}))
+    lines = [f"This program needs the Python built-ins of {names}",
+             f"(in {os.path.dirname(skipped[0]) or '.'}), which were not loaded:",
+             "the file was opened with Auto Run Python Scripts off, so",
+             "its Python code is not trusted and the program stopped."]
+    if trust_from_ui:
+        lines.append("If you trust this file, press Run Script: it runs as yours.")
+    else:
+        lines.append("If you trust this file, turn on Trust Programs Run from the UI")
+        lines.append("in the add-on's preferences, then press Run Script.")
     return lines
 
 
@@ -162,7 +189,13 @@ class TEXT_PT_script_run(_ScriptTab, Panel):
             return
         for line in status_lines(sess, scene):
             layout.label(text=line)
-        if sess is not None and sess.error is not None:
+        why = untrusted_lines(sess, _trust_from_ui(context))
+        if why:
+            _lines_box(layout, why, alert=True)
+            row = layout.row()
+            row.scale_y = 1.3
+            row.operator("script_anim.run_text", text="Trust and Run Script", icon="PLAY")
+        elif sess is not None and sess.error is not None:
             _lines_box(layout, sess.error.format().split("\n"), alert=True)
         tail = log_tail(sess)
         if tail:

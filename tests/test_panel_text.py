@@ -323,3 +323,41 @@ def test_describe_values(panels):
     assert panels.describe('a "b"\n') == '"a \\"b\\"\\n"'
     assert panels.describe(None) == "(unset)"
     assert panels.describe(Track("px", [(0, [1.0]), (5, [2.0])])) == "track, 2 marks"
+
+
+def test_a_blend_opened_untrusted_says_why_its_builtins_are_missing(addon, panels, tmp_path):
+    """Issue 15, point 5: a program that needs script_builtins.py, resumed from a
+    .blend opened with Auto Run off, explains itself and offers the one click."""
+    from script_addon.bridge import handlers
+
+    (tmp_path / "script_builtins.py").write_text("def seven():\n    return 7\n")
+    text = new_text("needs.s", 'print("%g\\n", seven());\n'
+                               'script s() { if (t == 2) stop; }\nplay s();\n')
+    bpy.ops.wm.save_as_mainfile(filepath=str(tmp_path / "needs.blend"))
+    with bpy.context.temp_override(**text_editor(text)):
+        assert bpy.ops.script_anim.run_text() == {"FINISHED"}   # trusted: it runs
+    bpy.ops.wm.save_mainfile()
+    assert "7" in panels.log_tail(S.SESSIONS["needs.s"])
+    bpy.ops.wm.open_mainfile(filepath=str(tmp_path / "needs.blend"))
+    S.clear()                           # what load_post resumed, if anything
+    resumed = handlers.resume_bindings(trusted=False)            # Auto Run off
+    sess = S.SESSIONS["needs.s"]
+    assert resumed and sess.error is not None and not sess.trusted
+    assert "undeclared function 'seven'" in sess.error.message
+    why = panels.untrusted_lines(sess)
+    assert why[0] == "This program needs the Python built-ins of script_builtins.py"
+    assert str(tmp_path) in why[1] and "Auto Run Python Scripts off" in why[2]
+    assert why[-1] == "If you trust this file, press Run Script: it runs as yours."
+    text = bpy.data.texts["needs.s"]
+    with bpy.context.temp_override(**text_editor(text)):
+        layout = draw(panels.TEXT_PT_script_run, bpy.context)
+        texts = layout.texts()
+        head = texts[:texts.index("Output")] if "Output" in texts else texts
+        assert why[0] in head and not any("undeclared function" in t for t in head)
+        assert "Trust and Run Script" in [e[2] for e in layout.log if e[0] == "operator"] \
+            or "script_anim.run_text" in [e[1] for e in layout.log if e[0] == "operator"]
+        assert bpy.ops.script_anim.run_text() == {"FINISHED"}      # the one click
+    sess = S.SESSIONS["needs.s"]
+    assert sess.error is None and sess.trusted and "7" in panels.log_tail(sess)
+    assert panels.untrusted_lines(sess) == []
+    assert panels.untrusted_lines(sess, trust_from_ui=False) == []

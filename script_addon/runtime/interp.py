@@ -108,6 +108,7 @@ class Runtime:
         self._in_play = False
         self._warned = set()
         self._builtin_files = set()   # real paths of loaded user built-in modules
+        self.skipped_builtins = []    # user built-in modules not loaded: untrusted
         self.symbols = Symbols()
         self.builtins = BUILTINS.copy()
         self.compiler = Compiler(self.symbols, self.builtins)
@@ -151,6 +152,8 @@ class Runtime:
     def load_builtins_file(self, path):
         """Load a user Python module of extra built-ins (trusted sessions only)."""
         if not self.trusted:
+            if str(path) not in self.skipped_builtins:
+                self.skipped_builtins.append(str(path))
             self.warn_once(("builtins", str(path)),
                            f"not loading Python built-ins from {path}: program is untrusted")
             return []
