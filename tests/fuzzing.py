@@ -422,7 +422,12 @@ def run_case(case, folder):
                 err.write("".join(traceback.format_exception(e)))
     finally:
         os.chdir(cwd)
-    return rc, out.getvalue(), err.getvalue(), [str(w.message) for w in caught]
+    caught = [str(w.message) for w in caught]
+    import signal
+    if hasattr(signal, "setitimer") and signal.getitimer(signal.ITIMER_REAL) != (0.0, 0.0):
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        caught.append("the runaway guard was left armed after the program ended")
+    return rc, out.getvalue(), err.getvalue(), caught
 
 
 _LOCATED = re.compile(r"^.+:\d+:\d+: error: \S", re.M)

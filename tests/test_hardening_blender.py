@@ -68,3 +68,24 @@ def test_a_nan_mark_is_not_taken_for_a_graph_editor_edit(addon):
     tick()
     assert not k.edited
     assert sess.rt.G["v_v"] == 5.0                 # the program's change took effect
+
+
+def test_an_object_nested_300_levels_deep_loads_in_blender(addon, tmp_path):
+    from test_hardening_data import deep_obj
+    import shutil
+    from conftest import ROOT
+    for f in ("tet.prm", "tet.shp"):
+        shutil.copy(ROOT / "tests" / "data" / f, tmp_path / f)
+    (tmp_path / "deep.obj").write_text(deep_obj(300))
+    sess = run('ldobj("deep");\nscript s() { setobj("j0", "px", t); }\nplay s();',
+               options={"path": [str(tmp_path)]})
+    scene = bpy.context.scene
+    scene.frame_set(scene.frame_start + 2)
+    assert sess.error is None, sess.error and sess.error.format()
+    obj = bpy.data.objects["tip"]
+    depth, p = 0, obj.parent
+    while p is not None:
+        depth, p = depth + 1, p.parent
+    assert depth == 300
+    assert obj.matrix_world.translation.x == 2.0
+    assert obj.matrix_world.translation.z == 300.0

@@ -205,3 +205,26 @@ def test_a_program_under_gc_pressure_still_meets_its_budget(tmp_path):
     ''', tmp_path, "--budget", "0.3", "--builtins", str(lib))
     assert r.returncode == 1 and "time budget of 0.3 s exceeded" in r.stderr, r.stderr
     assert "Exception ignored" not in r.stderr and "Traceback" not in r.stderr
+
+
+def test_no_timeout_is_raised_inside_the_guard_itself():
+    # a timeout raised while the guard disarms (or reports an error) would
+    # escape it; the handler waits for a moment later instead
+    wd = W.Watchdog()
+    wd.arm(5)
+    wd.deadline = 0.0                       # overdue
+    seen = {}
+
+    def reporting():
+        W._Alarm.handler(signal.SIGALRM, sys._getframe())
+        seen["refire"] = signal.getitimer(signal.ITIMER_REAL)[0]
+    W.protect(reporting, reporting=True)
+    try:
+        reporting()                         # inside: nothing raised, retried soon
+        assert 0 < seen["refire"] <= W.REFIRE
+        with pytest.raises(W._Timeout):     # outside: raised
+            W._Alarm.handler(signal.SIGALRM, sys._getframe())
+    finally:
+        wd.disarm()
+        W.REPORTING_CODE.discard(reporting.__code__)
+    assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)

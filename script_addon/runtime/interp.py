@@ -30,6 +30,7 @@ from ..lang.symbols import CONSTANTS, DEFAULTS, Symbols
 from . import events
 from .memory import DEFAULT_MEMORY, DEFAULT_OUTPUT, Budget, OutputBudget
 from .userlib import USER_BUILTINS, load_user_builtins
+from . import watchdog as _watchdog
 from .watchdog import Watchdog
 
 DEFAULT_BUDGET = 10.0        # seconds per top-level statement or activation cycle
@@ -556,5 +557,8 @@ class Runtime:
             d.close()
         self.display = None
 
+
+_watchdog.protect(Runtime.call_guarded)
+_watchdog.protect(Runtime._translate, Runtime._locate, reporting=True)
 
 __all__ = ["Runtime", "CONSTANTS"]

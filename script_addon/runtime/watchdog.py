@@ -80,6 +80,11 @@ class _Alarm:
     def handler(cls, signum, frame):
         wd = cls.armed
         if wd is not None and wd.active and time.monotonic() >= wd.deadline - 0.001:
+            if _in_guard(frame):
+                # the guard itself is running (disarming, or reporting an error
+                # that already stops the program): not here, a moment later
+                signal.setitimer(signal.ITIMER_REAL, REFIRE)
+                return
             # stay armed: if the exception is lost on its way (raised inside a
             # gc callback or a __del__, where Python drops it), it comes again
             # until the guard's caller has caught it and disarmed
@@ -88,6 +93,33 @@ class _Alarm:
         prev = cls.previous
         if callable(prev):
             prev(signum, frame)
+
+
+#: code objects in which a timeout must never be raised (the guard's own code)
+GUARD_CODE = set()
+#: code objects that, anywhere on the stack, mean an error is being reported
+REPORTING_CODE = set()
+
+
+def protect(*functions, reporting=False):
+    """Register the guard's own functions (see :data:`GUARD_CODE`)."""
+    target = REPORTING_CODE if reporting else GUARD_CODE
+    for fn in functions:
+        target.add(getattr(fn, "__func__", fn).__code__)
+
+
+def _in_guard(frame):
+    if frame is None:
+        return False
+    if frame.f_code in GUARD_CODE:
+        return True
+    if REPORTING_CODE:
+        f = frame
+        while f is not None:
+            if f.f_code in REPORTING_CODE:
+                return True
+            f = f.f_back
+    return False
 
 
 def _quiet_unraisable(unraisable):
@@ -199,3 +231,6 @@ class Watchdog:
         """Called after a timeout was caught: the pending flag is spent."""
         with self._lock:
             self.fired = False
+
+
+protect(Watchdog.arm, Watchdog.disarm, Watchdog.pause, Watchdog.resume, Watchdog.consume)
