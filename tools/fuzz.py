@@ -21,6 +21,7 @@ import collections
 import faulthandler
 import json
 import os
+import signal
 import sys
 import tempfile
 import time
@@ -71,8 +72,13 @@ def main(argv=None):
         faulthandler.dump_traceback_later(args.hang, exit=True)
         try:
             result = fuzzing.run_case(case, folder / "case")
+        except BaseException as e:  # noqa: BLE001 - even a stray timeout is a finding
+            if isinstance(e, KeyboardInterrupt) and not hasattr(e, "status"):
+                raise
+            result = ("crash", "", f"{type(e).__name__} after the program: {e}", [])
         finally:
             faulthandler.cancel_dump_traceback_later()
+            signal.setitimer(signal.ITIMER_REAL, 0)
         problem = fuzzing.check(case, result)
         counts[kind][str(result[0])] += 1
         if problem is not None:
