@@ -6,6 +6,7 @@ import shutil
 import subprocess
 import sys
 import textwrap
+from pathlib import Path
 
 import pytest
 
@@ -139,3 +140,35 @@ def test_no_numpy_warning_reaches_the_user(folder, display, output):
                        capture_output=True, text=True, timeout=120)
     assert "Warning" not in r.stderr and "script_addon/" not in r.stderr, r.stderr
     assert r.stdout == "drawn\n", r.stderr
+
+
+@pytest.mark.parametrize("deep", [0, 3])
+def test_event_trees_of_any_depth_run_as_shallow_ones_do(monkeypatch, deep):
+    """The same program, its tree activated by recursion or (DEEP small) by the
+    explicit stack, prints the same; and a tree 5000 levels deep runs."""
+    from script_addon.runtime import events
+    src = '''
+        real deepest, total;
+        script s(real d) {
+            if (t == 0 && d < 12) { start s(d + 1); if (d == 5) start s(20); }
+            if (d == 20 && t == 1) stop;
+            if (d == 8 && t == 2) stop;
+            total = total + d;
+            if (d > deepest) deepest = d;
+            print("%g:%g ", d, t);
+            if (d == 0 && t == 4) stop;
+        }
+        play s(0);
+    '''
+    monkeypatch.setattr(events, "DEEP", 100)
+    shallow = run_in(Path(DATA), src)[1]
+    monkeypatch.setattr(events, "DEEP", deep)
+    assert run_in(Path(DATA), src)[1] == shallow
+    rt, out = run_in(Path(DATA), '''
+        real deepest;
+        script s(real d) { if (t == 0 && d < 5000) start s(d + 1); if (d > deepest) deepest = d;
+                           if (d == 0 && t == 2) stop; }
+        play s(0);
+        print("%g", deepest);
+    ''', recursion_limit=100)
+    assert out == "5000"

@@ -116,7 +116,10 @@ def activate(inst):
         _children(inst)
 
 
-def _children(inst):
+DEEP = 100      # tree levels activated by recursion; deeper ones by _children_deep
+
+
+def _children(inst, depth=0):
     ch = inst.children
     i = 0
     dead = 0
@@ -125,7 +128,10 @@ def _children(inst):
         if not c.dead:
             c.act(c)
             if c.children and not c.dead:
-                _children(c)
+                if depth < DEEP:
+                    _children(c, depth + 1)
+                else:
+                    _children_deep(c)
         if c.dead:
             dead += 1
         if inst.dead:
@@ -133,6 +139,41 @@ def _children(inst):
         i += 1
     if dead:
         inst.children = [c for c in ch if not c.dead]
+
+
+def _children_deep(top):
+    """:func:`_children` with an explicit stack: trees of any depth. A frame is
+    ``[instance, its children list, index, dead count]``."""
+    stack = [[top, top.children, 0, 0]]
+    while stack:
+        fr = stack[-1]
+        inst, ch = fr[0], fr[1]
+        if fr[2] >= len(ch):
+            stack.pop()
+            if fr[3]:
+                inst.children = [c for c in ch if not c.dead]
+            _child_done(stack)
+            continue
+        c = ch[fr[2]]
+        if not c.dead:
+            c.act(c)
+            if c.children and not c.dead:
+                stack.append([c, c.children, 0, 0])
+                continue
+        _child_done(stack)
+
+
+def _child_done(stack):
+    """The child at the top frame's index has run: count it, go on or return."""
+    while stack:
+        fr = stack[-1]
+        if fr[1][fr[2]].dead:
+            fr[3] += 1
+        if fr[0].dead:           # the parent was stopped: it returns at once
+            stack.pop()
+            continue
+        fr[2] += 1
+        return
 
 
 def _size(inst):
