@@ -34,7 +34,7 @@ def hold(rt, trk, extra=0):
     """Tell the memory budget what ``trk`` holds (``extra``: what it is about to)."""
     memory = getattr(rt, "memory", None)
     if memory is not None:
-        memory.hold(("track", id(trk)), track_bytes(trk) + extra, f"track '{trk.name}'")
+        memory.hold(id(trk), track_bytes(trk) + extra, trk)
 
 
 def save_path(rt, name: str) -> str:
@@ -87,9 +87,10 @@ def tklast(rt, trk):
          "replace the mark with that key; returns the key.", GROUP)
 def tkinsert(rt, trk, key, *values):
     trk = as_track(trk)
-    hold(rt, trk, MARK_BYTES + 8 * len(values))
-    key = trk.insert(key, values)
-    hold(rt, trk)
+    key = trk.insert(key, values)       # one mark more at most: counted right after
+    memory = rt.memory
+    if memory.limit:
+        memory.hold(id(trk), len(trk) * (MARK_BYTES + 8 * max(1, len(values))), trk)
     return key
 
 

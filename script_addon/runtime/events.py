@@ -20,7 +20,7 @@ _serial = itertools.count(1)
 class ScriptDef:
     """A compiled script: its activation function, constructor and memory layout."""
 
-    __slots__ = ("name", "act", "new", "layout", "memory")
+    __slots__ = ("name", "act", "new", "layout", "memory", "size")
 
     def __init__(self, name, act, new, layout, memory=None):
         self.name = name
@@ -28,6 +28,7 @@ class ScriptDef:
         self.new = new
         self.layout = layout
         self.memory = memory        # the session's memory Budget (or None)
+        self.size = INSTANCE_BYTES + 16 * len(layout.names)   # an instance, for it
 
     def __repr__(self):
         return f"<script {self.name}>"
@@ -63,11 +64,11 @@ class Instance:
             inst = stack.pop()
             if not inst.dead:
                 inst.dead = True
-                freed += _size(inst)
+                freed += inst.script.size
                 stack.extend(inst.children)
         memory = self.script.memory
         if memory is not None:
-            memory.release(freed, "events")
+            memory.stopped(freed)
 
     def is_within(self, other):
         """True if this instance is ``other`` or one of its descendants."""
@@ -176,21 +177,16 @@ def _child_done(stack):
         return
 
 
-def _size(inst):
-    return INSTANCE_BYTES + 16 * len(inst.m)
-
-
 def held_bytes(root):
     """The memory budget's estimate of the live instances under ``root``."""
-    return sum(_size(inst) for inst, _ in walk(root))
+    return sum(inst.script.size for inst, _ in walk(root))
 
 
 def start(parent, script, *args):
     """``start script(args)`` executed by ``parent``: a new child instance."""
     memory = script.memory
     if memory is not None:
-        memory.charge(INSTANCE_BYTES + 16 * len(script.layout.names),
-                      f"starting script {script.name}", "events")
+        memory.start(script.size, script.name)
     inst = Instance(script, script.new(*args), parent)
     if parent is not None:
         parent.children.append(inst)

@@ -393,7 +393,7 @@ class Runtime:
             self._in_play = False
             restore()
             if not root.dead:           # a tree cut short by --frames holds nothing now
-                self.memory.release(events.held_bytes(root), "events")
+                self.memory.stopped(events.held_bytes(root))
         return count
 
     def cycle(self, root):
@@ -546,7 +546,7 @@ class Runtime:
         self.G.update(user)
         self.roots = roots
         self.view = view
-        self.memory.hold("events", sum(events.held_bytes(r) for r in roots), "")
+        self.memory.set_events(sum(events.held_bytes(r) for r in roots))
         if world is not None:
             self._world.restore(world)
 

@@ -55,33 +55,49 @@ def format_size(n) -> str:
 
 
 class Budget:
-    """Bytes held by the program, by what holds them; ``limit`` 0 is no limit."""
+    """Bytes held by the program, by what holds them; ``limit`` 0 is no limit.
+
+    ``hold(key, nbytes, what)`` says what ``key`` holds now (tracks, objects,
+    the display); ``start``/``stopped`` count event instances. ``what`` names
+    the holder in the error: a string, or a track (its name is used)."""
 
     def __init__(self, limit=DEFAULT_MEMORY, option="--memory"):
         self.limit = int(limit or 0)
         self.option = option
         self.used = 0
+        self.events = 0
         self._held = {}
+
+    def error(self, what):
+        if not isinstance(what, str):
+            what = f"track '{what.name}'"
+        return ScriptRuntimeError(f"memory budget of {format_size(self.limit)} exceeded "
+                                  f"by {what} (raise it with {self.option})")
 
     def hold(self, key, nbytes, what):
         """``key`` now holds ``nbytes`` (more or fewer than before)."""
         old = self._held.get(key, 0)
         if nbytes > old and self.limit and self.used - old + nbytes > self.limit:
-            raise ScriptRuntimeError(
-                f"memory budget of {format_size(self.limit)} exceeded by {what} "
-                f"(raise it with {self.option})")
+            raise self.error(what)
         self.used += nbytes - old
-        if nbytes:
-            self._held[key] = nbytes
-        else:
-            self._held.pop(key, None)
+        self._held[key] = nbytes
 
-    def charge(self, nbytes, what, key="misc"):
-        """``key`` holds ``nbytes`` more."""
-        self.hold(key, self._held.get(key, 0) + nbytes, what)
+    def start(self, nbytes, name):
+        """A new instance of script ``name``, of ``nbytes``."""
+        if self.limit and self.used + nbytes > self.limit:
+            raise self.error(f"starting script {name}")
+        self.used += nbytes
+        self.events += nbytes
 
-    def release(self, nbytes, key="misc"):
-        self.hold(key, max(0, self._held.get(key, 0) - nbytes), "")
+    def stopped(self, nbytes):
+        """Instances of ``nbytes`` in all were stopped."""
+        self.used -= nbytes
+        self.events -= nbytes
+
+    def set_events(self, nbytes):
+        """The live instances hold ``nbytes`` (after a checkpoint is restored)."""
+        self.used += nbytes - self.events
+        self.events = nbytes
 
     def held(self, key) -> int:
         return self._held.get(key, 0)
