@@ -66,3 +66,16 @@ def test_the_invariant_catches_what_it_must():
     assert fuzzing.check(case, (0, "", "", ["overflow encountered"]))
     assert fuzzing.check(case, ("crash", "", "boom", []))
     assert fuzzing.check(case, (143, "", "", []))
+
+
+def test_the_fast_engine_draws_the_same_kinds_of_case(folder):
+    gen = fuzzing.RandomCases(seed=3)
+    outcomes = set()
+    for i in range(200):
+        kind = gen.kinds[i % len(gen.kinds)]
+        case = gen.case(kind)
+        result = fuzzing.run_case(case, folder / "fast")
+        problem = fuzzing.check(case, result)
+        assert problem is None, f"{problem}\n--- {kind}:\n{case.program}\n{case.argv}"
+        outcomes.add(result[0])
+    assert outcomes == {0, 1, 2}                 # successes, Script errors, usage errors

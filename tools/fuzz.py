@@ -54,6 +54,9 @@ def main(argv=None):
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--report", default="fuzz-report.json")
     p.add_argument("--hang", type=float, default=60.0)
+    p.add_argument("--engine", choices=["hypothesis", "random"], default="hypothesis",
+                   help="random: the same kinds of case drawn with Python's random "
+                        "(no shrinking, about ten times faster; no grammar cases)")
     args = p.parse_args(argv)
 
     kinds = sorted(KINDS) if args.kind == "all" else [args.kind]
@@ -94,6 +97,23 @@ def main(argv=None):
             "cases": done, "seconds": round(time.monotonic() - started, 1),
             "counts": {k: dict(c) for k, c in counts.items()},
             "broken": len(failures), "failures": failures[:200]}, indent=1))
+
+    if args.engine == "random":
+        kinds = [k for k in kinds if k in fuzzing.RandomCases.kinds]
+        counts = {k: collections.Counter() for k in kinds}
+        import random
+        gen = fuzzing.RandomCases(args.seed)
+        pick = random.Random(args.seed + 1)
+        weighted = [k for k in kinds for _ in range(WEIGHTS[k])]
+        while done < args.cases:
+            n = min(args.batch, args.cases - done)
+            for _ in range(n):
+                kind = pick.choice(weighted)
+                run_one(kind, gen.case(kind))
+            done += n
+            write_report()
+            rate = done / max(1e-9, time.monotonic() - started)
+            sys.stderr.write(f"fuzz: {done} cases, {len(failures)} broken, {rate:.0f}/s\n")
 
     batch_no = 0
     while done < args.cases:
