@@ -34,7 +34,9 @@ def test_a_top_level_loop_of_plays_hits_the_statement_budget(tmp_path):
         for (;;) play s();
     ''', tmp_path, "--budget", "0.3")
     assert r.returncode == 1, r.stderr
-    assert "p.s:3:" in r.stderr and "time budget of 0.3 s exceeded" in r.stderr
+    # at the loop, or inside the play it runs (starting s: its line)
+    assert ("p.s:3:" in r.stderr or "p.s:2:" in r.stderr) and \
+        "time budget of 0.3 s exceeded" in r.stderr
     assert "Traceback" not in r.stderr
 
 

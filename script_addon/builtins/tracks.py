@@ -88,8 +88,8 @@ def tklast(rt, trk):
 def tkinsert(rt, trk, key, *values):
     trk = as_track(trk)
     key = trk.insert(key, values)       # one mark more at most: counted right after
-    memory = rt.memory
-    if memory.limit:
+    memory = getattr(rt, "memory", None)
+    if memory is not None and memory.limit:
         memory.hold(id(trk), len(trk) * (MARK_BYTES + 8 * max(1, len(values))), trk)
     return key
 
