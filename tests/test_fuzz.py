@@ -8,6 +8,7 @@ import pytest
 from hypothesis import HealthCheck, Phase, given, settings
 
 import fuzzing
+import fuzzing_fast
 
 SETTINGS = dict(deadline=None, database=None, derandomize=True,
                 phases=[Phase.generate, Phase.shrink],
@@ -69,7 +70,7 @@ def test_the_invariant_catches_what_it_must():
 
 
 def test_the_fast_engine_draws_the_same_kinds_of_case(folder):
-    gen = fuzzing.RandomCases(seed=3)
+    gen = fuzzing_fast.RandomCases(seed=3)
     outcomes = set()
     for i in range(200):
         kind = gen.kinds[i % len(gen.kinds)]

@@ -32,6 +32,7 @@ sys.path.insert(0, str(ROOT / "tests"))
 sys.path.insert(0, str(ROOT))
 
 import fuzzing  # noqa: E402
+import fuzzing_fast  # noqa: E402
 from hypothesis import HealthCheck, Phase, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
@@ -99,10 +100,10 @@ def main(argv=None):
             "broken": len(failures), "failures": failures[:200]}, indent=1))
 
     if args.engine == "random":
-        kinds = [k for k in kinds if k in fuzzing.RandomCases.kinds]
+        kinds = [k for k in kinds if k in fuzzing_fast.RandomCases.kinds]
         counts = {k: collections.Counter() for k in kinds}
         import random
-        gen = fuzzing.RandomCases(args.seed)
+        gen = fuzzing_fast.RandomCases(args.seed)
         pick = random.Random(args.seed + 1)
         weighted = [k for k in kinds for _ in range(WEIGHTS[k])]
         while done < args.cases:
