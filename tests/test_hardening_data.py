@@ -172,3 +172,19 @@ def test_event_trees_of_any_depth_run_as_shallow_ones_do(monkeypatch, deep):
         print("%g", deepest);
     ''', recursion_limit=100)
     assert out == "5000"
+
+
+def test_snapshots_keep_stopped_instances_that_variables_still_refer_to():
+    import copy
+    rt, out = run_in(Path(DATA), '''
+        event kept;
+        script kid() { if (t == 1) stop; }
+        script s() { if (t == 0) kept = start kid(); if (t == 3) stop; }
+        play s();
+        print("%g", stopped(kept));
+    ''')
+    kept = rt.G["v_kept"]
+    assert out == "1" and kept.dead and kept not in kept.parent.children   # pruned
+    twin = copy.deepcopy(kept)
+    assert twin is not kept and twin.dead and twin.parent.script is kept.parent.script
+    assert twin.parent is not kept.parent and twin not in twin.parent.children

@@ -88,10 +88,12 @@ class Instance:
         of any depth): every instance first, then their memories, whose event
         variables then find the copies in ``memo``."""
         import copy
-        top = self
-        while top.parent is not None and id(top.parent) not in memo:
-            top = top.parent
-        todo, stack = [], [top]
+        # the way up to the root (or to an instance already copied): a stopped
+        # instance pruned from its parent's children is reached only this way
+        stack = [self]
+        while stack[-1].parent is not None and id(stack[-1].parent) not in memo:
+            stack.append(stack[-1].parent)
+        todo = []
         while stack:
             inst = stack.pop()
             if id(inst) in memo:
