@@ -335,11 +335,13 @@ class Runtime:
         # the limit is relative to where Script code starts, so it holds as set
         sys.setrecursionlimit(depth + self.recursion_limit + 200)
         self._rec_base = depth
+        # huge but finite values (a viewpoint at 1e308) overflow in numpy's
+        # geometry: the drawing degenerates, no warning text reaches the user.
+        # Set here and reset after the guard is disarmed: no code of ours runs
+        # armed outside Script code, so a timeout always has a Script position
+        numpy_errors = _np.seterr(all="ignore")
         try:
-            # huge but finite values (a viewpoint at 1e308) overflow in numpy's
-            # geometry: the drawing degenerates, no warning text reaches the user
-            with _np.errstate(all="ignore"):
-                return fn(*args)
+            return fn(*args)
         except _Play:
             return None
         except ScriptTimeout as e:
@@ -354,6 +356,7 @@ class Runtime:
         finally:
             self.watchdog.disarm()
             sys.setrecursionlimit(old_limit)
+            _np.seterr(**numpy_errors)
 
     def _arm(self):
         self.watchdog.arm(self.budget)
