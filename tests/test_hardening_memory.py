@@ -152,3 +152,12 @@ def test_python_running_out_of_memory_is_a_script_error_at_the_call():
     rt.add_builtin(Builtin("greedy", "", "", greedy, "user", "r", False, parse_sig("")))
     err = error_of(rt, "x = 1;\nx = greedy();")
     assert err.line == 2 and err.message.startswith("out of memory")
+
+
+def test_a_string_grown_by_a_python_builtin_stops_at_its_bound(tmp_path):
+    lib = tmp_path / "grow.py"
+    lib.write_text("def twice(s: str) -> str:\n    return s + s\n")
+    prog = tmp_path / "g.s"
+    prog.write_text('string s;\ns = "ab";\nfor (;;) s = twice(s);\n')
+    rc, out, err = cli(["--builtins", str(lib), str(prog)])
+    assert rc == 1 and f"{prog}:3:14: error: Python built-in 'twice' returned a string" in err

@@ -36,6 +36,9 @@ def _kind(annotation):
     return _KINDS.get(annotation, "r")
 
 
+MAX_STRING = 1 << 24      # characters in a string a user built-in returns
+
+
 def _wrap(fn, name):
     def call(*args):
         try:
@@ -48,6 +51,9 @@ def _wrap(fn, name):
         if value is None:
             return 0.0
         if isinstance(value, str):
+            if len(value) > MAX_STRING:      # the only way a Script string grows
+                raise ScriptRuntimeError(f"Python built-in '{name}' returned a string of "
+                                         f"{len(value)} characters (at most {MAX_STRING})")
             return value
         try:
             return float(value)
