@@ -89,3 +89,23 @@ def test_an_object_nested_300_levels_deep_loads_in_blender(addon, tmp_path):
     assert depth == 300
     assert obj.matrix_world.translation.x == 2.0
     assert obj.matrix_world.translation.z == 300.0
+
+
+def test_the_memory_budget_follows_seeks(addon):
+    from script_addon.runtime import events
+    from script_addon.runtime.memory import track_bytes
+    sess = run("""
+        track k;
+        script kid() { if (t == 30) stop; }
+        script s() { tkinsert(k, t, t); start kid(); }
+        play s();
+    """)
+    scene = bpy.context.scene
+    rt = sess.rt
+    k = rt.G["v_k"]
+    for frame in (45, 7, 33, 2):
+        scene.frame_set(scene.frame_start + frame)
+        assert sess.error is None
+        assert rt.memory.held(id(k)) == track_bytes(k) and len(k) == frame + 1
+        assert rt.memory.events == sum(events.held_bytes(r) for r in sess.roots)
+        assert rt.memory.held("objects") == 0

@@ -549,9 +549,20 @@ class Runtime:
         self.G.update(user)
         self.roots = roots
         self.view = view
-        self.memory.set_events(sum(events.held_bytes(r) for r in roots))
+        self._recount_memory(roots)
         if world is not None:
             self._world.restore(world)
+
+    def _recount_memory(self, roots):
+        """After a restore: what the tracks, objects and events hold now."""
+        from .memory import NODE_BYTES, track_bytes
+        memory = self.memory
+        memory.set_events(sum(events.held_bytes(r) for r in roots))
+        for value in self.G.values():
+            if hasattr(value, "marks") and hasattr(value, "nvalues"):
+                memory.set(id(value), track_bytes(value))
+        if self._world is not None:
+            memory.set("objects", len(self._world) * NODE_BYTES)
 
     def close(self):
         """End of session: close the display device."""

@@ -82,6 +82,11 @@ class Budget:
         self.used += nbytes - old
         self._held[key] = nbytes
 
+    def set(self, key, nbytes):
+        """``key`` holds ``nbytes``, whatever the limit (a restored checkpoint)."""
+        self.used += nbytes - self._held.get(key, 0)
+        self._held[key] = nbytes
+
     def start(self, nbytes, name):
         """A new instance of script ``name``, of ``nbytes``."""
         if self.limit and self.used + nbytes > self.limit:
