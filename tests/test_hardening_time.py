@@ -230,3 +230,10 @@ def test_no_timeout_is_raised_inside_the_guard_itself():
         wd.disarm()
         W.REPORTING_CODE.discard(reporting.__code__)
     assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)
+
+
+def test_waiting_for_sh_is_not_script_time():
+    out = []
+    rt = Runtime(out=out.append, budget=0.25)
+    rt.run_source('x = sh("sleep 0.6");\nprint("%g\\n", x);', "sh.s")
+    assert out == ["0\n"]

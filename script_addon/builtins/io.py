@@ -27,8 +27,14 @@ def sh(rt, cmd):
         rt.warn_once("sh", "sh() is disabled for an untrusted program; returning -1")
         return -1.0
     rt.flush()
-    proc = subprocess.run(["/bin/sh", "-c", cmd], stdin=subprocess.DEVNULL,
-                          capture_output=rt.capture_sh, text=True)
+    guard = getattr(rt, "watchdog", None)
+    left = guard.pause() if guard is not None else None   # waiting is not Script time
+    try:
+        proc = subprocess.run(["/bin/sh", "-c", cmd], stdin=subprocess.DEVNULL,
+                              capture_output=rt.capture_sh, text=True)
+    finally:
+        if guard is not None:
+            guard.resume(left)
     if rt.capture_sh:
         if proc.stdout:
             rt.write(proc.stdout)
