@@ -59,6 +59,9 @@ class Case:
 
 
 # ------------------------------------------------------------------ pools
+#: the globals every generated program declares (loops count with i*, j*, w)
+PRELUDE = ("real x, y, n, w, i0, i1, i2, i3, j0, j1, j2, j3; string s, u; track k, k2; "
+           "event e;\n")
 VARS = {"real": ["x", "y", "n"], "string": ["s", "u"], "track": ["k", "k2"],
         "event": ["e"]}
 NUMBERS = ["0", "1", "2", "3", "0.5", "10", "100", "1e309", "1e308", "55296", "1e-320",
@@ -113,7 +116,7 @@ def grammar_programs():
     explicit["RELOP"] = st.sampled_from([" < ", " <= ", " > ", " >= "])
     explicit["MULOP"] = st.sampled_from([" * ", " / ", " % "])
     explicit["INCOP"] = st.sampled_from([" ++ ", " -- "])
-    prelude = "real x, y, n; string s, u; track k, k2; event e;\n"
+    prelude = PRELUDE
     return st.builds(lambda body: Case(prelude + body, data_files()),
                      from_lark(lark, explicit=explicit))
 
@@ -153,6 +156,7 @@ def _call(depth=0):
 
 def _stmt(depth=0, where="top"):
     sub = st.deferred(lambda: _stmt(depth + 1, where))
+    lv = ("i" if where == "top" else "j") + str(depth)    # a loop's own counter
     simple = [
         _expr().map(lambda e: f"{e};"),
         _call(depth).map(lambda c: f"{c};"),
@@ -172,9 +176,9 @@ def _stmt(depth=0, where="top"):
     compound = [
         st.tuples(_expr(), sub).map(lambda t: f"if ({t[0]}) {t[1]}"),
         st.tuples(_expr(), sub, sub).map(lambda t: f"if ({t[0]}) {t[1]} else {t[2]}"),
-        st.tuples(_expr(), sub).map(lambda t: f"for (n = 0; n < {t[0]}; n++) {t[1]}"),
+        st.tuples(_expr(), sub).map(lambda t: f"for ({lv} = 0; {lv} < {t[0]}; {lv}++) {t[1]}"),
         st.lists(sub, max_size=3).map(lambda ss: "{ " + " ".join(ss) + " }"),
-        st.tuples(_expr(), sub).map(lambda t: f"while ({t[0]} && n < 50) {{ n++; {t[1]} }}"),
+        st.tuples(_expr(), sub).map(lambda t: f"while ({t[0]} && w < 50) {{ w++; {t[1]} }}"),
     ]
     if where == "script":
         compound.append(st.tuples(_expr(), sub).map(lambda t: f"on ({t[0]}) {t[1]}"))
@@ -190,7 +194,7 @@ def structured_programs():
 
     def assemble(parts):
         fbody, sbody, kbody, top = parts
-        return ("real x, y, n; string s, u; track k, k2; event e;\n"
+        return (PRELUDE +
                 "function f(real a) { " + " ".join(fbody) + " return a; }\n"
                 "function g(real a, b) { if (a > b) return \"str\"; return a - b; }\n"
                 "script kid() { " + " ".join(kbody) + " if (t > 3) stop; }\n"

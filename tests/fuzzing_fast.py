@@ -7,8 +7,8 @@ from __future__ import annotations
 import re
 
 from fuzzing import (BUILTINS, DATA_POOL, FLAGS, KEYWORDS, NUMBERS, OPTION_PROGRAM,
-                     OPTION_VALUES, PUNCT, SAMPLES, STRINGS, VARS, Case, _join, _loader,
-                     data_files, tokens)
+                     OPTION_VALUES, PRELUDE, PUNCT, SAMPLES, STRINGS, VARS, Case, _join,
+                     _loader, data_files, tokens)
 
 
 class RandomCases:
@@ -61,6 +61,7 @@ class RandomCases:
 
     def _s(self, where, depth=0):
         r = self.r
+        lv = ("i" if where == "top" else "j") + str(depth)    # a loop's own counter
         if depth > 2 or r.random() < 0.6:
             choices = [lambda: f"{self._e()};", lambda: f"{self._call()};",
                        lambda: f"{r.choice(VARS['real'])} = {self._e()};",
@@ -76,9 +77,9 @@ class RandomCases:
         sub = lambda: self._s(where, depth + 1)  # noqa: E731
         choices = [lambda: f"if ({self._e()}) {sub()}",
                    lambda: f"if ({self._e()}) {sub()} else {sub()}",
-                   lambda: f"for (n = 0; n < {self._e()}; n++) {sub()}",
+                   lambda: f"for ({lv} = 0; {lv} < {self._e()}; {lv}++) {sub()}",
                    lambda: "{ " + " ".join(sub() for _ in range(r.randint(0, 3))) + " }",
-                   lambda: f"while ({self._e()} && n < 50) {{ n++; {sub()} }}"]
+                   lambda: f"while ({self._e()} && w < 50) {{ w++; {sub()} }}"]
         if where == "script":
             choices.append(lambda: f"on ({self._e()}) {sub()}")
         return r.choice(choices)()
@@ -90,7 +91,7 @@ class RandomCases:
                  [self._s("script", 1) for _ in range(r.randint(0, 2))],
                  [self._s("top") for _ in range(r.randint(1, 6))])
         fbody, sbody, kbody, top = parts
-        program = ("real x, y, n; string s, u; track k, k2; event e;\n"
+        program = (PRELUDE +
                    "function f(real a) { " + " ".join(fbody) + " return a; }\n"
                    "function g(real a, b) { if (a > b) return \"str\"; return a - b; }\n"
                    "script kid() { " + " ".join(kbody) + " if (t > 3) stop; }\n"
