@@ -237,3 +237,15 @@ def test_waiting_for_sh_is_not_script_time():
     rt = Runtime(out=out.append, budget=0.25)
     rt.run_source('x = sh("sleep 0.6");\nprint("%g\\n", x);', "sh.s")
     assert out == ["0\n"]
+
+
+def test_a_timeout_between_activations_names_the_program():
+    rt = Runtime(out=lambda s: None, budget=5)
+    rt.run_source("x = 1;", "prog.s")
+
+    def host_loop():                 # the host's own code, no Script frame
+        raise W._Timeout()
+    with pytest.raises(ScriptError) as info:
+        rt.call_guarded(host_loop)
+    assert info.value.file == "prog.s" and "time budget of 5 s" in info.value.message
+    assert info.value.format().startswith("prog.s: error: time budget")

@@ -523,6 +523,8 @@ class Runtime:
             msg = f"internal error{where}: {type(e).__name__}: {e}"
         err = ScriptRuntimeError(msg)
         err.__cause__ = e
+        if not frames and self.sources:   # stopped between activations (Blender's
+            err.file = next(reversed(self.sources))   # cycle loop): the program's file
         return self._locate(err, e)
 
     # ------------------------------------------------------------ state
