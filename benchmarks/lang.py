@@ -5,8 +5,16 @@ Run from the repository root:  python benchmarks/lang.py
 Prints, measured in this run, the time of each workload in Script (compiled,
 runaway guard on) and in hand-written Python, and their ratio:
   * a numeric loop of 10^6 iterations (target <= 1.5x)
+  * the same loop at top level, over globals, alone and in a program that
+    plays after it (the top level lowered to a resumable state machine,
+    SPEC §6; target <= 1.5x against the same loop over Python module globals)
   * recursive fib(25) (target <= 1.5x)
   * 10,000 concurrent script instances for 100 cycles (target <= 2x)
+  * vector arithmetic in a loop of 10^5 iterations, against the same in Python
+    with tuples written out per component (target <= 1.5x)
+  * array element reads and writes in a loop of 10^5 iterations, against the
+    same loop on a Python list; Script's numbers are doubles, so Python indexes
+    with int(j) (target <= 1.5x; the ratio to an int counter is printed too)
 and the parse + compile time of a generated 10,000-line program (target < 1 s).
 """
 
@@ -60,6 +68,19 @@ def fib_py(n):
     return fib_py(n - 1.0) + fib_py(n - 2.0)
 
 
+TOP_S = "real i, s;\ns = 0;\nfor (i = 0; i < 1000000; i++) s = s + i * 0.5;\n"
+TOP_PLAY_S = TOP_S + "script once() { stop; }\nplay once();\ns = s + 1;\n"
+TOP_PY = """
+def top():
+    global i, s
+    s = 0.0
+    i = 0.0
+    while i < 1000000.0:
+        s = s + i * 0.5
+        i += 1.0
+"""
+
+
 EVENTS_S = """
 real total;
 script worker(real k) real x; {
@@ -101,6 +122,77 @@ def events_py():
     return g["total"]
 
 
+VECTOR_S = """
+function vecloop(real n) real i; vector p, v, g; {
+    p = vec(0, 0, 10); v = vec(0.5, 0.25, 1); g = vec(0, 0, -0.01);
+    for (i = 0; i < n; i++) {
+        v += g;
+        p = p + v * 0.04;
+        if (p.z < 0) v.z = -v.z;
+    }
+    return p.x + p.y + p.z;
+}
+"""
+
+
+def vecloop_py(n):
+    p = (0.0, 0.0, 10.0)
+    v = (0.5, 0.25, 1.0)
+    g = (0.0, 0.0, -0.01)
+    i = 0.0
+    while i < n:
+        v = (v[0] + g[0], v[1] + g[1], v[2] + g[2])
+        p = (p[0] + v[0] * 0.04, p[1] + v[1] * 0.04, p[2] + v[2] * 0.04)
+        if p[2] < 0:
+            v = (v[0], v[1], -v[2])
+        i += 1.0
+    return p[0] + p[1] + p[2]
+
+
+ARRAY_S = """
+real buf[1000];
+function arrloop(real n) real k, j, s; {
+    s = 0;
+    for (k = 0; k < n; k++)
+        for (j = 0; j < 1000; j++) {
+            buf[j] = buf[j] * 0.5 + j;
+            s = s + buf[j];
+        }
+    return s;
+}
+"""
+
+
+def arrloop_py(n, buf):
+    """The same loop in Python on a list: numbers are doubles, as in Script
+    (and in loop_py), so the list is indexed with int(j)."""
+    s = 0.0
+    k = 0.0
+    while k < n:
+        j = 0.0
+        while j < 1000.0:
+            x = int(j)
+            buf[x] = buf[x] * 0.5 + j
+            s = s + buf[x]
+            j = j + 1.0
+        k += 1.0
+    return s
+
+
+def arrloop_int_py(n, buf):
+    """Idiomatic Python: an int counter (for information, no target)."""
+    s = 0.0
+    k = 0.0
+    while k < n:
+        j = 0
+        while j < 1000:
+            buf[j] = buf[j] * 0.5 + j
+            s = s + buf[j]
+            j += 1
+        k += 1.0
+    return s
+
+
 def generated_program(lines=10000):
     out = ["real a, b, c; track px;"]
     n = 1
@@ -138,6 +230,18 @@ def main():
     t_p = best(lambda: fib_py(25.0))
     rows.append(("recursive fib(25)", t_s, t_p, 1.5))
 
+    def top_level(src):
+        top_rt = Runtime(out=lambda s: None)
+        top_rt.compile(src, "top.s")      # the symbols, once
+        unit = top_rt.compile(src, "top.s")
+        return lambda: (top_rt._install(unit), top_rt._exec_unit())
+
+    g = {}
+    exec(compile(TOP_PY, "top.py", "exec"), g)
+    t_p = best(g["top"])
+    rows.append(("top-level loop 10^6 (globals)", best(top_level(TOP_S)), t_p, 1.5))
+    rows.append(("  same, a play after it", best(top_level(TOP_PLAY_S)), t_p, 1.5))
+
     ev = Runtime(out=lambda s: None)
     ev.run_source(EVENTS_S, "events.s")
 
@@ -151,9 +255,31 @@ def main():
     assert events_py() == 1e6
     rows.append(("10,000 instances x 100 cycles", t_s, t_p, 2.0))
 
+    vr = Runtime(out=lambda s: None)
+    vr.run_source(VECTOR_S + ARRAY_S, "data.s")
+    vec_s, arr_s = vr.G["f_vecloop"], vr.G["f_arrloop"]
+    assert vec_s(1000.0) == vecloop_py(1000.0)
+    t_s = best(lambda: vr.call_guarded(vec_s, 1e5))
+    t_p = best(lambda: vecloop_py(1e5))
+    rows.append(("vector arithmetic loop 10^5", t_s, t_p, 1.5))
+
+    def arr_script():
+        vr.G["v_buf"].update(dict.fromkeys(vr.G["v_buf"], 0.0))
+        return vr.call_guarded(arr_s, 100.0)
+
+    assert arr_script() == arrloop_py(100.0, [0.0] * 1000)
+    t_s = best(arr_script)
+    t_p = best(lambda: arrloop_py(100.0, [0.0] * 1000))
+    rows.append(("array element loop 10^5", t_s, t_p, 1.5))
+    t_i = best(lambda: arrloop_int_py(100.0, [0.0] * 1000))
+    rows.append(("  (same, Python with an int counter)", t_s, t_i, None))
+
     print(f"{'workload':34s} {'Script':>9s} {'Python':>9s} {'ratio':>7s} {'target':>7s}")
     for name, ts, tp, target in rows:
         ratio = ts / tp
+        if target is None:
+            print(f"{name:34s} {ts * 1e3:8.1f}ms {tp * 1e3:8.1f}ms {ratio:6.2f}x      -")
+            continue
         flag = "ok" if ratio <= target else "OVER"
         print(f"{name:34s} {ts * 1e3:8.1f}ms {tp * 1e3:8.1f}ms {ratio:6.2f}x {target:5.1f}x  {flag}")
 

@@ -3,10 +3,12 @@
 Both draw the scene's visible objects as wireframes through the Script viewing
 pipeline, from the scene camera (the Script camera when a Script program set a
 view), over a frame range (the scene's unless given), into the Script display
-devices: one ``.rgs`` file with a ReGIS frame per line, or one XBM file per
-frame (``shot.xbm`` gives ``shot_0001.xbm``, ``shot_0002.xbm``...; a run of
+devices: one ``.rgs`` ReGIS stream (the setup, then a frame per line), or one
+XBM file per frame (``shot.xbm`` gives ``shot_0001.xbm``, ``shot_0002.xbm``...; a run of
 ``#`` in the name is replaced by the number). The scene returns to its frame
 afterwards. The work is done by ``script_addon.bridge.export``.
+
+Thin: failures are reported through ``operators/reporting.py``.
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ from bpy.props import BoolProperty, IntProperty, StringProperty
 from bpy_extras.io_utils import ExportHelper
 
 from ..script_addon.bridge import export as _export
-from ..script_addon.errors import ScriptError
+from .reporting import attempt
 
 
 class _ExportScript(ExportHelper):
@@ -34,6 +36,11 @@ class _ExportScript(ExportHelper):
         name="Backface Culling",
         description="Leave out the edges of polygons that turn their back to the "
                     "camera (as setbackface(1) does)",
+        default=False)
+    use_mono: BoolProperty(
+        name="Monochrome",
+        description="ReGIS: draw every line white instead of in the VT125 colour "
+                    "nearest to the object's colour",
         default=False)
 
     @classmethod
@@ -56,6 +63,8 @@ class _ExportScript(ExportHelper):
         col.prop(self, "frame_start")
         col.prop(self, "frame_end")
         layout.prop(self, "use_backface")
+        if self.kind == "regis":
+            layout.prop(self, "use_mono")
 
     def execute(self, context):
         scene = context.scene
@@ -67,14 +76,9 @@ class _ExportScript(ExportHelper):
         if not path:
             self.report({"ERROR"}, "Choose a file to export to")
             return {"CANCELLED"}
-        try:
-            dev = _export.export_scene(scene, self.kind, path, start, end,
-                                       backface=self.use_backface)
-        except ScriptError as exc:
-            self.report({"ERROR"}, exc.message)
-            return {"CANCELLED"}
-        except Exception as exc:  # noqa: BLE001 - never a traceback for the user
-            self.report({"ERROR"}, f"Export failed: {type(exc).__name__}: {exc}")
+        ok, dev = attempt(self, _export.export_scene, scene, self.kind, path, start, end,
+                          backface=self.use_backface, mono=self.use_mono)
+        if not ok:
             return {"CANCELLED"}
         where = path if self.kind == "regis" else \
             (dev.paths[0] + (" ..." if len(dev.paths) > 1 else "") if dev.paths else path)
@@ -87,7 +91,7 @@ class SCRIPT_ANIM_OT_export_regis(bpy.types.Operator, _ExportScript):
 
     bl_idname = "script_anim.export_regis"
     bl_label = "Export ReGIS (VT125)"
-    bl_options = {"REGISTER"}
+    bl_options = {"REGISTER", "UNDO"}
 
     kind = "regis"
     filename_ext = ".rgs"
@@ -99,7 +103,7 @@ class SCRIPT_ANIM_OT_export_vs100(bpy.types.Operator, _ExportScript):
 
     bl_idname = "script_anim.export_vs100"
     bl_label = "Export VS100 (XBM)"
-    bl_options = {"REGISTER"}
+    bl_options = {"REGISTER", "UNDO"}
 
     kind = "vs100"
     filename_ext = ".xbm"

@@ -5,6 +5,8 @@ F-curve (a track's value curve, one of its T/C/B curves or a derived curve).
 "Selected marks" are the marks with a selected keyframe on any of the track's
 F-curves. The work is done by :mod:`script_addon.bridge.track_tools`; a
 command that cannot be done reports why and changes nothing.
+
+Thin: failures are reported through ``operators/reporting.py``.
 """
 
 from __future__ import annotations
@@ -13,7 +15,7 @@ import bpy
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty
 
 from ..script_addon.bridge import track_tools as tools
-from ..script_addon.errors import ScriptError
+from .reporting import attempt
 
 _ITEMS = []      # Blender needs the strings of dynamic enum items kept alive
 
@@ -48,13 +50,9 @@ class _TrackOperator:
         if track is None:
             self.report({"ERROR"}, "the active F-curve is not a Script track")
             return {"CANCELLED"}
-        try:
-            message = self.run(context, track)
-        except (tools.TrackEditError, ScriptError) as e:
-            self.report({"ERROR"}, str(e))
-            return {"CANCELLED"}
-        except Exception as e:  # noqa: BLE001 - never raise into Blender
-            self.report({"ERROR"}, f"{self.bl_label}: internal error: {type(e).__name__}: {e}")
+        ok, message = attempt(self, self.run, context, track,
+                              user_errors=(tools.TrackEditError,))
+        if not ok:
             return {"CANCELLED"}
         if message:
             self.report({"INFO"}, message)
@@ -62,8 +60,7 @@ class _TrackOperator:
 
 
 class SCRIPT_ANIM_OT_track_insert(_TrackOperator, bpy.types.Operator):
-    """Insert a mark at the current frame into the active track (its values
-    keep the curve where it is)"""
+    """Insert a mark at the current frame into the active track; the curve stays where it is"""
 
     bl_idname = "script_anim.track_insert"
     bl_label = "Insert Mark"
@@ -85,8 +82,7 @@ class SCRIPT_ANIM_OT_track_delete(_TrackOperator, bpy.types.Operator):
 
 
 class SCRIPT_ANIM_OT_track_merge(_TrackOperator, bpy.types.Operator):
-    """Merge the marks of another track into the active track (the other
-    track's mark wins where both have one)"""
+    """Merge another track's marks into the active track (the other's mark wins where both have one)"""
 
     bl_idname = "script_anim.track_merge"
     bl_label = "Merge Tracks"
@@ -104,8 +100,7 @@ class SCRIPT_ANIM_OT_track_merge(_TrackOperator, bpy.types.Operator):
 
 
 class SCRIPT_ANIM_OT_track_scale_interval(_TrackOperator, bpy.types.Operator):
-    """Contract or expand the interval between the first and the last selected
-    marks; the marks after it shift"""
+    """Contract or expand the interval between the first and last selected marks; later marks shift"""
 
     bl_idname = "script_anim.track_scale_interval"
     bl_label = "Scale Interval"
@@ -151,8 +146,7 @@ class SCRIPT_ANIM_OT_track_use_tcb(_TrackOperator, bpy.types.Operator):
 
 
 class SCRIPT_ANIM_OT_track_revert(_TrackOperator, bpy.types.Operator):
-    """Drop the Graph Editor edits of the active track: its program's marks
-    apply again (the program runs again)"""
+    """Drop the Graph Editor edits of the active track: its program's marks apply again"""
 
     bl_idname = "script_anim.track_revert"
     bl_label = "Revert to Program"
@@ -163,8 +157,7 @@ class SCRIPT_ANIM_OT_track_revert(_TrackOperator, bpy.types.Operator):
 
 
 class SCRIPT_ANIM_OT_track_derivatives(_TrackOperator, bpy.types.Operator):
-    """Show (or hide) the velocity and acceleration of the active track as
-    read-only curves in its group"""
+    """Show or hide the active track's velocity and acceleration as read-only curves"""
 
     bl_idname = "script_anim.track_derivatives"
     bl_label = "Show Velocity and Acceleration"
@@ -202,15 +195,14 @@ class SCRIPT_ANIM_OT_track_path(bpy.types.Operator):
 
     def execute(self, context):
         scene = context.scene
-        try:
+
+        def make_path():
             axes = [(tools.track_by_id(scene, getattr(self, a)), getattr(self, a + "_index"))
                     for a in "xyz"]
-            obj = tools.show_path(scene, axes)
-        except (tools.TrackEditError, ScriptError) as e:
-            self.report({"ERROR"}, str(e))
-            return {"CANCELLED"}
-        except Exception as e:  # noqa: BLE001 - never raise into Blender
-            self.report({"ERROR"}, f"{self.bl_label}: internal error: {type(e).__name__}: {e}")
+            return tools.show_path(scene, axes)
+
+        ok, obj = attempt(self, make_path, user_errors=(tools.TrackEditError,))
+        if not ok:
             return {"CANCELLED"}
         self.report({"INFO"}, f"Made the path '{obj.name}'")
         return {"FINISHED"}

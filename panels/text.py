@@ -19,6 +19,7 @@ from bpy.types import Panel
 
 from ..script_addon.bridge import session as S
 from ..script_addon.bridge import ui_state
+from ..script_addon.bridge.i18n import iface as _t
 from ..script_addon.runtime import events as _events
 
 LOG_LINES = 12
@@ -46,19 +47,19 @@ def session_of_text(text):
 def status_lines(sess, scene):
     """One or two lines on the state of the program of the panel's text."""
     if sess is None or sess.rt is None:
-        return ["Not running: press Run Script"]
+        return [_t("Not running: press Run Program")]
     frame = scene.frame_current
     live = sum(1 for r in sess.roots if not r.dead)
     lines = []
     if sess.error is not None:
-        lines.append("Stopped by an error")
+        lines.append(_t("Stopped by an error"))
     elif sess.roots:
-        lines.append(f"{live} of {len(sess.roots)} play(s) running, frame {frame} "
-                     f"(cycle {sess.cycles_for(frame)})")
+        lines.append(_t("%d of %d play(s) running, frame %d (cycle %d)")
+                     % (live, len(sess.roots), frame, sess.cycles_for(frame)))
     else:
-        lines.append("Ran; no play is bound to the timeline")
+        lines.append(_t("Ran; no play is bound to the timeline"))
     if sess.rt.interrupted:
-        lines.append("Stop requested: interrupt() is 1")
+        lines.append(_t("Stop requested: interrupt() is 1"))
     return lines
 
 
@@ -77,18 +78,27 @@ def untrusted_lines(sess, trust_from_ui=True):
              "the file was opened with Auto Run Python Scripts off, so",
              "its Python code is not trusted and the program stopped."]
     if trust_from_ui:
-        lines.append("If you trust this file, press Run Script: it runs as yours.")
+        lines.append("If you trust this file, press Run Program: it runs as yours.")
     else:
         lines.append("If you trust this file, turn on Trust Programs Run from the UI")
-        lines.append("in the add-on's preferences, then press Run Script.")
+        lines.append("in the add-on's preferences, then press Run Program.")
     return lines
 
 
-def log_tail(sess, n=LOG_LINES):
-    """The last ``n`` lines of the program's output log (prints and errors)."""
+def log_tail(sess, n=LOG_LINES, without_error=False):
+    """The last ``n`` lines of the program's output log (prints and errors);
+    ``without_error``: leave out the lines of the error the panel shows in its
+    own box (an error appears once)."""
     if sess is None:
         return []
     log = list(sess.log)
+    if without_error and sess.error is not None:
+        err = sess.error.format().split("\n")
+        k = len(err)
+        for i in range(len(log) - k, -1, -1):
+            if log[i:i + k] == err:
+                del log[i:i + k]
+                break
     partial = getattr(sess, "_partial", "")
     if partial:
         log.append(partial)
@@ -113,6 +123,10 @@ def describe(value):
         return '"' + value.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
     if value is None:
         return "(unset)"
+    if isinstance(value, tuple):
+        return "vector (" + ", ".join(f"{c:g}" for c in value) + ")"
+    if isinstance(value, dict):
+        return f"array of {len(value)}"
     if isinstance(value, _events.Instance):
         return (f"event {value.script.name} stopped" if value.dead
                 else f"event {value.script.name} t={value.t:g}")
@@ -160,7 +174,8 @@ class TEXT_PT_script_run(_ScriptTab, Panel):
         row = col.row(align=True)
         row.enabled = text is not None
         row.scale_y = 1.3
-        row.operator("script_anim.run_text", text="Run Script", icon="PLAY")
+        # not "Run Script": that is Blender's Text > Run Script, which runs Python
+        row.operator("script_anim.run_text", text="Run Program", icon="TIME")
 
         row = col.row(align=True)
         playing = bool(context.screen and context.screen.is_animation_playing)
@@ -194,10 +209,10 @@ class TEXT_PT_script_run(_ScriptTab, Panel):
             _lines_box(layout, why, alert=True)
             row = layout.row()
             row.scale_y = 1.3
-            row.operator("script_anim.run_text", text="Trust and Run Script", icon="PLAY")
+            row.operator("script_anim.run_text", text="Trust and Run Program", icon="PLAY")
         elif sess is not None and sess.error is not None:
             _lines_box(layout, sess.error.format().split("\n"), alert=True)
-        tail = log_tail(sess)
+        tail = log_tail(sess, without_error=True)
         if tail:
             row = layout.row()
             row.label(text="Output")

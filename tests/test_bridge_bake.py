@@ -18,6 +18,8 @@ from script_addon.bridge import session as S
 from script_addon.bridge.mirror import PROP_BAKED, PROP_NAME
 from test_bridge_util import run_blender, run_program, scene_dump
 
+pytestmark = pytest.mark.bpy
+
 PROGRAM = """
 ldobj("arm");
 ldobj("ball");
@@ -174,8 +176,8 @@ def test_a_script_error_during_the_bake_leaves_the_scene_exactly_as_it_was(addon
 track trk;
 script late() { if (t % 3 == 0) tkinsert(trk, t, t * t);
                 if (t == 8) setobj("arm", "px", sqrt(-1)); }
-play s();
-play late();"""), name="late.s")
+script both() { on (t == 0) { start s(); start late(); } }
+play both();"""), name="late.s")
     assert sess.error is None
     scene.frame_start, scene.frame_end = START, END
     scene.frame_set(4)

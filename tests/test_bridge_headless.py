@@ -18,7 +18,17 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
-from test_bridge_util import DATA, run_blender
+from test_bridge_util import DATA, PREAMBLE, run_blender
+
+
+def _preamble(code):
+    """``code`` after test_bridge_util's preamble (bpy, the add-on registered)."""
+    import textwrap
+    return PREAMBLE.format(tests=str(ROOT / "tests"), root=str(ROOT), addon=True) + \
+        textwrap.dedent(code)
+
+
+pytestmark = pytest.mark.bpy   # every test renders in a bpy subprocess
 
 PROGRAM = """
 ldobj("arm");
@@ -163,3 +173,93 @@ def test_errors_and_usage(tmp_path):
     assert rc == 2 and "unknown render engine 'NOPE'" in err and "BLENDER_WORKBENCH" in err
     assert res["two"][0] == 2 and "exactly one program" in res["two"][2]
     assert res["frames"][0] == 2 and "--frames" in res["frames"][2]
+
+
+#: Two plays one after the other, output between and after them, and the
+#: ReGIS display opened before and closed after the last play (issue 11).
+TWO_PLAYS = """
+ldobj("arm");
+real n;
+initdisplay();
+script draw(real k, last) {
+    n = n + 1;
+    setobj("arm", "rz", n * 0.2 * k);
+    cleardisplay(); displayobj("arm"); flushdisplay();
+    print("draw %g t=%g\\n", k, t);
+    if (t == last) stop;
+}
+print("begin\\n");
+play draw(1, 2);
+print("between n=%g\\n", n);
+play draw(2, 1);
+print("done n=%g\\n", n);
+closedisplay();
+"""
+
+
+def test_render_without_frames_renders_the_programs_frames(tmp_path):
+    prog = tmp_path / "two.s"
+    prog.write_text(TWO_PLAYS)
+    ref = tmp_path / "terminal.rgs"
+    term = start([str(prog), "--display", "regis", "--output", str(ref)])
+    rgs = tmp_path / "blender.rgs"
+    proc = start([str(prog), "--render", str(tmp_path / "r"), "--display", "regis",
+                  "--output", str(rgs)])
+    rc_t, out_t, err_t = finish(term)
+    assert (rc_t, err_t) == (0, ""), err_t
+    assert out_t.splitlines() == ["begin", "draw 1 t=0", "draw 1 t=1", "draw 1 t=2",
+                                  "between n=3", "draw 2 t=0", "draw 2 t=1", "done n=5"]
+    rc, out, err = finish(proc)
+    assert rc == 0, (out[-2000:], err[-2000:])
+    # the program's five cycles are frames 1..5, and nothing more
+    assert sorted(p.name for p in (tmp_path / "r").glob("*.png")) == [
+        f"frame_{f:04d}.png" for f in range(1, 6)]
+    assert [fr["frame"] for fr in motion(tmp_path / "r")["frames"]] == [1, 2, 3, 4, 5]
+    # its output once, in order, as in the terminal (then Blender's render
+    # log and our closing line)
+    lines = out.splitlines()
+    ours = out_t.splitlines()
+    assert lines[:len(ours)] == ours, out
+    assert all(lines.count(line) == 1 for line in ours), out
+    assert lines[-1].startswith("script: rendered frames 1..5"), out
+    assert "script:" not in err and " error: " not in err, err   # (Blender's EGL noise aside)
+    # closedisplay() after the last play ran: the terminal's file, byte for byte
+    assert rgs.read_bytes() == ref.read_bytes() and ref.stat().st_size > 0
+
+
+def test_a_script_error_while_rendering_is_printed_once(tmp_path):
+    prog = tmp_path / "late.s"
+    prog.write_text('ldobj("ball");\nscript a() { if (t == 1) stop; }\n'
+                    'script b() { setobj("ball", "px", 1 / (t - 2)); }\n'
+                    'print("hi\\n");\nplay a();\nplay b();\n')
+    rc, out, err = finish(start([str(prog), "--render", str(tmp_path / "r")]))
+    assert rc == 1 and out == "hi\n"
+    assert err.count("error:") == 1 and f"{prog}:3:" in err and "division by zero" in err
+    assert "Traceback" not in err
+
+
+def test_blender_c_script_render_plays_the_same_timeline(tmp_path):
+    """``blender -b -c script FILE.s --render DIR``: the command of the enabled
+    extension (its bridge already registered) renders the program's frames
+    and prints its output once, in order."""
+    prog = tmp_path / "two.s"
+    prog.write_text('script a(real n) { print("a t=%g\\n", t); if (t == n) stop; }\n'
+                    'print("begin\\n");\nplay a(1);\nprint("between\\n");\n'
+                    'play a(0);\nprint("done\\n");\n')
+    out_dir = tmp_path / "out"
+    code = f"""
+    import importlib, os
+    command = importlib.import_module(ADDON.__name__ + ".script_addon.bridge.cli_command")
+    rc = command.execute([{str(prog)!r}, "--render", {str(out_dir)!r}])
+    print("RESULT", json.dumps([rc, sorted(os.listdir({str(out_dir)!r}))]))
+    """
+    proc = subprocess.run([sys.executable, "-c", _preamble(code)], cwd=str(ROOT),
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    lines = proc.stdout.splitlines()
+    result = json.loads([x for x in lines if x.startswith("RESULT ")][0][7:])
+    assert result == [0, ["frame_0001.png", "frame_0002.png", "frame_0003.png",
+                          "motion.json"]]
+    ours = [x for x in lines if not x.startswith(("RESULT", "script:")) and
+            ("t=" in x or x in ("begin", "between", "done"))]
+    assert ours == ["begin", "a t=0", "a t=1", "between", "a t=0", "done"], proc.stdout

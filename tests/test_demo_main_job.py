@@ -20,7 +20,10 @@ import numpy as np
 import pytest
 from PIL import Image
 
+import regis_reader as rr
 from conftest import ROOT
+
+pytestmark = pytest.mark.bpy
 
 FRAMES = 6
 STEPS = ["regis", "vs100", "render", "mp4", "sheet"]
@@ -57,12 +60,15 @@ def rgb(path):
 
 def test_regis_stream_has_one_frame_per_cycle(out):
     data = (out / "dm.rgs").read_bytes()
-    frames = REGIS_FRAME.findall(data)
+    setup, *frames = REGIS_FRAME.findall(data)
+    assert setup.startswith(b"S(A[0,0][767,479])")      # the whole screen, colours
     assert len(frames) == FRAMES
-    assert data.count(b"\x1bP") == data.count(b"\x1b\\") == FRAMES
+    assert data.count(b"\x1bP") == data.count(b"\x1b\\") == FRAMES + 1
     for body in frames:
         assert body.startswith(b"S(E)")                  # each frame erases first
-        assert body.count(b"V[") > 50                    # and draws the scene's lines
+    drawn = rr.read_frames(data.decode("ascii"))
+    assert len(drawn) == FRAMES
+    assert all(len(f.lines) > 50 for f in drawn)         # and draws the scene's lines
     assert frames[0] != frames[-1]                       # the arm moves
 
 
@@ -145,7 +151,7 @@ def test_only_runs_the_steps_named(tmp_path):
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert re.findall(r"^demo: \[(\w+)\] wrote ", proc.stdout, re.M) == ["regis"]
     assert sorted(p.name for p in folder.iterdir()) == ["dm.rgs"]
-    assert len(REGIS_FRAME.findall((folder / "dm.rgs").read_bytes())) == 2
+    assert len(REGIS_FRAME.findall((folder / "dm.rgs").read_bytes())) == 1 + 2
 
 
 def test_unknown_step_is_a_usage_error(tmp_path):
@@ -154,3 +160,16 @@ def test_unknown_step_is_a_usage_error(tmp_path):
     assert proc.returncode == 2
     assert "unknown step 'bogus'" in proc.stderr
     assert not folder.exists()                           # nothing ran
+
+
+def test_contact_sheet_picks_include_the_given_frame():
+    from script_addon.bridge.movie import pick_frames
+    files = [f"frame_{i:04d}.png" for i in range(1, 206)]
+    even = pick_frames(files, 12)
+    assert len(even) == 12 and even[0] == files[0] and even[-1] == files[-1]
+    picks = pick_frames(files, 12, ["frame_0084.png"])
+    assert "frame_0084.png" in picks and len(picks) == 12
+    assert picks == sorted(picks) and picks[0] == files[0] and picks[-1] == files[-1]
+    assert len(set(even) - set(picks)) == 1          # one sampled frame gave way
+    assert pick_frames(files, 12, ["frame_0999.png"]) == even   # not rendered: ignored
+    assert pick_frames(files[:3], 12, ["frame_0002.png"]) == files[:3]

@@ -4,9 +4,12 @@ without newlines stays cheap and bounded, a NaN mark is no Graph Editor edit."""
 from __future__ import annotations
 
 import bpy
+import pytest
 
 from script_addon.bridge import session as S
 from test_fcurve_util import run, tick
+
+pytestmark = pytest.mark.bpy
 
 DEEP = """
 real deepest;
@@ -93,7 +96,7 @@ def test_an_object_nested_300_levels_deep_loads_in_blender(addon, tmp_path):
 
 def test_the_memory_budget_follows_seeks(addon):
     from script_addon.runtime import events
-    from script_addon.runtime.memory import track_bytes
+    from script_addon.memory import track_bytes
     sess = run("""
         track k;
         script kid() { if (t == 30) stop; }

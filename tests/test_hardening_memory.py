@@ -12,7 +12,7 @@ from script_addon.builtins.registry import Builtin, parse_sig
 from script_addon.cli import main
 from script_addon.errors import ScriptError
 from script_addon.runtime.interp import Runtime
-from script_addon.runtime.memory import Budget, parse_size
+from script_addon.memory import Budget, parse_size
 
 MiB = 1 << 20
 

@@ -238,9 +238,21 @@ def test_budget_is_armed_per_top_level_statement_and_per_cycle():
     calls.clear()
     rt.run_source("script s() { if (t == 4) stop; }\nplay s();", "b.s")
     # the play statement, its 5 cycles, then the statement's own time goes on
-    # with what was left of its budget (cycles do not reset it)
+    # with what was left of its budget (cycles do not reset it) when the top
+    # level resumes after the play
     assert len(calls) == 1 + 5 + 1 and calls[:6] == [3.0] * 6
     assert 0 < calls[6] <= 3.0
+
+
+def test_a_runaway_top_level_loop_around_a_play_is_stopped():
+    # a loop lowered around a play (lang/toplevel.py) is still guarded: the
+    # budget restarts when the top level resumes, not at every jump
+    rt = Runtime(out=lambda s: None, budget=0.3)
+    src = ("real go; script s() { stop; }\nwhile (1) {\n if (go) play s();\n}\n")
+    with pytest.raises(ScriptError) as exc:
+        rt.run_source(src, "spin.s")
+    assert "time budget of 0.3 s exceeded" in exc.value.message
+    assert exc.value.line in (2, 3)
 
 
 def test_zero_budget_disables_the_guard():

@@ -18,6 +18,8 @@ import pytest
 from conftest import ROOT
 from script_addon.bridge import session as S
 
+pytestmark = pytest.mark.bpy
+
 
 # --------------------------------------------------------------- helpers
 ICONS = set(bpy.types.UILayout.bl_rna.functions["label"].parameters["icon"].enum_items.keys())
@@ -347,14 +349,14 @@ def test_a_blend_opened_untrusted_says_why_its_builtins_are_missing(addon, panel
     why = panels.untrusted_lines(sess)
     assert why[0] == "This program needs the Python built-ins of script_builtins.py"
     assert str(tmp_path) in why[1] and "Auto Run Python Scripts off" in why[2]
-    assert why[-1] == "If you trust this file, press Run Script: it runs as yours."
+    assert why[-1] == "If you trust this file, press Run Program: it runs as yours."
     text = bpy.data.texts["needs.s"]
     with bpy.context.temp_override(**text_editor(text)):
         layout = draw(panels.TEXT_PT_script_run, bpy.context)
         texts = layout.texts()
         head = texts[:texts.index("Output")] if "Output" in texts else texts
         assert why[0] in head and not any("undeclared function" in t for t in head)
-        assert "Trust and Run Script" in [e[2] for e in layout.log if e[0] == "operator"] \
+        assert "Trust and Run Program" in [e[2] for e in layout.log if e[0] == "operator"] \
             or "script_anim.run_text" in [e[1] for e in layout.log if e[0] == "operator"]
         assert bpy.ops.script_anim.run_text() == {"FINISHED"}      # the one click
     sess = S.SESSIONS["needs.s"]

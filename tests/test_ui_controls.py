@@ -10,9 +10,12 @@ import types
 import bpy
 import pytest
 
+from script_addon.bridge import handlers
 from script_addon.bridge import session as S
 from script_addon.bridge import ui_state
 from test_panel_text import Layout, draw, new_text, text_editor
+
+pytestmark = pytest.mark.bpy
 
 SPEED = """
 real s;
@@ -46,7 +49,8 @@ def test_controls_start_at_their_defaults_and_are_stored(speed):
     assert list(speed.rt.controls) == ["speed", "kick", "shape", "who"]
     stored = {i.name: (i.kind, i.value, i.text) for i in bpy.context.scene.script_anim.controls}
     assert stored == {"speed": ("slider", 2.0, ""), "shape": ("menu", 0.0, ""),
-                      "who": ("textfield", 0.0, "nobody")}
+                      "who": ("textfield", 0.0, "nobody"), "kick": ("button", 0.0, "")}
+    assert item("kick").presses == ""          # a button keeps its presses (for undo)
     assert (item("speed").min, item("speed").max) == (0.0, 10.0)
     assert item("shape").items == "ball|cube|cone"
 
@@ -233,7 +237,8 @@ def test_without_preferences_the_defaults_apply(addon):
     settings = ui_state.run_settings(bpy.context.scene)
     assert settings == {"trusted": True, "budget": 10.0,
                         "options": {"display": "none", "output": None, "path": [],
-                                        "memory": 1 << 30}}
+                                    "output_granted": True,
+                                    "memory": 1 << 30}}
 
 
 def test_preferences_reach_the_programs(prefs, tmp_path):
@@ -292,7 +297,7 @@ def test_values_changed_behind_the_panel_are_taken_over_after_undo(speed):
     scene.frame_set(4)
     item("speed")["value"] = 5.0              # as an undo step restores it: no update call
     assert ui_state.ui_of_session(speed).values["speed"] == [(0, 2.0)]
-    ui_state.on_undo()
+    handlers.on_undo()
     assert ui_state.ui_of_session(speed).values["speed"] == [(0, 2.0), (4, 5.0)]
     scene.frame_set(6)
     assert speed.rt.globals["s"] == 5.0

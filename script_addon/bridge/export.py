@@ -20,6 +20,7 @@ from ..devices.export import export_frames
 from ..errors import ScriptRuntimeError
 from ..scene.model import Geometry
 from ..view.pipeline import Viewing
+from .progress import progress as make_progress
 
 #: Object types whose evaluated geometry can be turned into a mesh.
 DRAWABLE = frozenset({"MESH", "CURVE", "SURFACE", "META", "FONT"})
@@ -149,11 +150,15 @@ def frame_range(scene, frame_start=None, frame_end=None):
 
 
 def export_scene(scene, kind, output, frame_start=None, frame_end=None,
-                 backface=False):
+                 backface=False, mono=False, progress=None):
     """Draw frames ``frame_start..frame_end`` (default: the scene's range) of
     ``scene`` from its camera into a ``kind`` device ("regis" or "vs100")
     writing to ``output``; the scene is put back on its frame afterwards.
-    Returns the closed device (``frames``, and ``paths`` for vs100)."""
+    ``mono``: regis draws every line white instead of in the nearest VT125
+    colour of the object's colour.
+    Returns the closed device (``frames``, and ``paths`` for vs100).
+    ``progress`` (``step(done)``/``end()``, bridge/progress.py) counts the
+    frames written; by default one is made for the range."""
     frames = frame_range(scene, frame_start, frame_end)
     camera_params(scene)                      # no camera: fail before any file
     current, subframe = scene.frame_current, scene.frame_subframe
@@ -164,7 +169,10 @@ def export_scene(scene, kind, output, frame_start=None, frame_end=None,
             dg = _depsgraph(scene)
             yield camera_view(scene, None, dg, backface), scene_geometry(scene, dg)
 
+    if progress is None:
+        progress = make_progress(f"exporting {kind}", len(frames))
     try:
-        return export_frames(kind, output, gather())
+        return export_frames(kind, output, gather(), progress.step, mono=mono)
     finally:
+        progress.end()
         scene.frame_set(current, subframe=subframe)

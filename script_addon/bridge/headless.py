@@ -1,8 +1,10 @@
 """Headless rendering: ``python -m script_addon FILE.s --render DIR``.
 
-Runs the program in Blender's ``bpy`` module, binds its plays to the
-timeline and renders frames A..B (``--frames A:B``; ``--frames N`` is 1..N;
-default the scene range, 1..250) to ``DIR/frame_0001.png`` ... with
+Runs the program in Blender's ``bpy`` module on the scene's timeline (SPEC
+§6: cycle n is frame 1 + n) and renders frames A..B (``--frames A:B``;
+``--frames N`` is 1..N; by default the program's frames, from 1 to the frame
+where its last play ends, or the scene range, 1..250, when the program is
+still running after RENDER_LOOKAHEAD cycles) to ``DIR/frame_0001.png`` ... with
 ``--engine`` (default ``BLENDER_WORKBENCH``, object colours shown) at
 640 x 480 (unless the program's Script camera sets the render size), and
 writes ``DIR/motion.json``. ``--blend FILE`` also saves the scene, with the
@@ -37,8 +39,18 @@ matrix_world has, in double precision, and right for hidden objects too,
 which Blender does not evaluate); ``hidden`` lists the objects not rendered.
 ``camera`` is the scene camera's matrix_world.
 
+The program's printed output and warnings appear on the terminal as they do
+without ``--render``: once each, in order (frames computed again for the
+render print nothing again); a Script error is printed once. The statements
+after the last play run when the program is run to its end (before the
+frames are rendered, when the range is the program's own), so a display
+file written with ``--display regis --output F`` equals the terminal's.
+
 Exit status as the terminal interpreter: 0 success, 1 Script error (or a
 failed render), 2 usage error.
+
+Owns the ``--render`` mode only. It reads the option values through
+:mod:`script_addon.options` and must not import ``cli`` (cli dispatches here).
 """
 
 from __future__ import annotations
@@ -48,23 +60,35 @@ import math
 import os
 
 import bpy
+import numpy as np
 from mathutils import Vector
 
+from .. import bridge
 from ..errors import ScriptError, UsageError
+from ..options import check_limits, parse_frames, run_options
+from ..runtime.progress import TerminalBar
 from . import session as S
+from .handlers import on_frames_written
 from .mirror import PROP_NAME
 
 DEFAULT_ENGINE = "BLENDER_WORKBENCH"
 RESOLUTION = (640, 480)
 CAMERA_NAME = "Script Render Camera"
+RENDER_LOOKAHEAD = 10000       # cycles run ahead to find the end of a program
 
 
-def frame_range(args, scene):
-    """(A, B) from ``--frames``; raises UsageError."""
-    from ..cli import parse_frames
+def frame_range(args, scene, sess=None):
+    """(A, B) from ``--frames``, else the program's frames (``sess`` run
+    ahead to its end), else the scene range; raises UsageError."""
     first, last = parse_frames(args.frames)
     if first is None and last is None:
-        return scene.frame_start, scene.frame_end
+        length = sess.run_ahead(RENDER_LOOKAHEAD) if sess is not None else None
+        if length is None:
+            return scene.frame_start, scene.frame_end
+        a = sess.frame0
+        b = a + max(length, 1) - 1
+        sess.invalidate(sess.cycles_for(b))    # keep no checkpoints past the render
+        return a, b
     if first is None:
         if last < 1:
             raise UsageError("--frames N needs N >= 1 with --render")
@@ -122,7 +146,6 @@ def scene_bounds(sess, a, b):
     lo = [math.inf] * 3
     hi = [-math.inf] * 3
     world = sess.world
-    import numpy as np
     for f in range(a, b + 1):
         if not sess.seek(f, sync=False):
             return None
@@ -184,11 +207,24 @@ def _save_program_text(sess, scene):
     scene[S.PROP_SESSIONS] = data
 
 
-def render_main(args, stdout, stderr):
-    """The ``--render`` mode of the terminal interpreter; returns the exit status."""
-    from .. import bridge
-    from ..cli import check_limits, parse_sets, size_options
+def _script_error(sess, stderr, report):
+    """Print the session's Script error to ``stderr``, unless the session
+    printed it there itself (``--render`` runs it with ``echo_err``: the
+    error appears once); with a ``report`` dict (a farm chunk,
+    script_addon/farm/worker.py) also record its text and the frame whose
+    cycle raised it (None: the program's top level). Returns 1."""
+    if sess.echo_err is None:
+        stderr.write(sess.error.format() + "\n")
+    if report is not None:
+        report.update(error=sess.error.format(), frame=sess.error_frame)
+    return 1
 
+
+def render_main(args, stdout, stderr, report=None):
+    """The ``--render`` mode of the terminal interpreter; returns the exit
+    status. A farm chunk passes ``report`` (see :func:`_script_error`) and
+    sets ``args.span_end``, the last frame of the whole farm range, so that
+    every chunk frames the same camera as one process would."""
     check_limits(args)
     if len(args.files) != 1 or args.files[0] == "-":
         raise UsageError("--render takes exactly one program file")
@@ -198,36 +234,47 @@ def render_main(args, stdout, stderr):
     out_dir = os.path.abspath(args.render)
     engine = args.engine or DEFAULT_ENGINE
 
-    bpy.ops.wm.read_factory_settings(use_empty=True)
+    # the factory startup file, not factory settings: those would reset the
+    # preferences, whose extension repositories hold this add-on
+    bpy.ops.wm.read_homefile(use_empty=True, use_factory_startup=True)
     scene = bpy.context.scene
     setup_scene(scene, engine)
-    a, b = frame_range(args, scene)
+    frame_range(args, scene)              # usage errors before anything runs
     os.makedirs(out_dir, exist_ok=True)
-    options = {
-        "display": args.display or os.environ.get("SCRIPT_DISPLAY") or "none",
-        "output": args.output,
-        "set": parse_sets(args.set),
-        "path": list(args.path),
-        "builtins": list(args.builtins),
-        **size_options(args),
-    }
-    bridge.register()
+    options = {**run_options(args), "builtins": list(args.builtins)}
+    # inside Blender (``blender -b -c script FILE.s --render DIR``) the
+    # extension has registered the bridge already
+    own = not bridge.is_registered()
+    if own:
+        bridge.register()
     try:
+        # the session prints the program's output and its one error itself
         sess = S.run_file(path, scene, trusted=not args.untrusted, options=options,
-                          budget=args.budget)
+                          budget=args.budget, echo=stdout.write, echo_err=stderr.write)
         if sess.error is not None:
-            stderr.write(sess.error.format() + "\n")
-            return 1
+            return _script_error(sess, stderr, report)
+        a, b = frame_range(args, scene, sess)
+        if sess.error is not None:
+            return _script_error(sess, stderr, report)
+        stdout.flush()                    # the program's output before Blender's log
         if scene.camera is None:
-            span = (scene.frame_start, max(scene.frame_end, b))
+            span = (scene.frame_start,
+                    max(scene.frame_end, b, getattr(args, "span_end", None) or b))
             bounds = scene_bounds(sess, *span)
             if sess.error is not None:
-                stderr.write(sess.error.format() + "\n")
-                return 1
+                return _script_error(sess, stderr, report)
             framing_camera(scene, bounds)
         frames = record_motion(sess, scene, a, b)
         if frames is None:
-            stderr.write(sess.error.format() + "\n")
+            return _script_error(sess, stderr, report)
+        if sess.waiting is not None:      # nobody can answer a wait here
+            w = sess.waiting
+            w.message = (f"the program waits for '{w.name}' at frame {sess.frame0 + w.cycle}, "
+                         "which a render cannot answer (sample the control instead: "
+                         "its value comes from --set)")
+            stderr.write(w.format() + "\n")
+            if report is not None:
+                report.update(error=w.format(), frame=sess.frame0 + w.cycle)
             return 1
         motion = {"format": "script-motion", "version": 1, "program": path,
                   "fps": scene.render.fps, "frame_start": a, "frame_end": b,
@@ -237,16 +284,29 @@ def render_main(args, stdout, stderr):
         saved_range = scene.frame_start, scene.frame_end
         scene.render.filepath = os.path.join(out_dir, "frame_####")
         scene.frame_start, scene.frame_end = a, b
+        bar = TerminalBar("script: rendering", b - a + 1, stderr)
+        done = []
+
+        def rendered():
+            done.append(1)
+            bar.step(len(done))
+
         try:
-            bpy.ops.render.render(animation=True)
+            with on_frames_written(rendered):
+                bpy.ops.render.render(animation=True)
         except RuntimeError as e:
+            bar.end()
             stderr.write(f"script: render failed: {e}\n")
             return 1
         finally:
+            bar.end()
             scene.frame_start, scene.frame_end = saved_range
         if sess.error is not None:
-            stderr.write(sess.error.format() + "\n")
-            return 1
+            return _script_error(sess, stderr, report)
+        # a render of the whole program ends: the statements after its last
+        # play have run (once); a display left open is closed, as at the end
+        # of the terminal interpreter
+        sess.rt.close()
         stdout.write(f"script: rendered frames {a}..{b} of {os.path.basename(path)} "
                      f"to {out_dir}\n")
         if args.blend:
@@ -257,6 +317,9 @@ def render_main(args, stdout, stderr):
         return 0
     except ScriptError as e:
         stderr.write(e.format() + "\n")
+        if report is not None:
+            report.update(error=e.format(), frame=None)
         return 1
     finally:
-        bridge.unregister()
+        if own:
+            bridge.unregister()

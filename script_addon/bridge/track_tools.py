@@ -19,6 +19,9 @@ Displays (read-only, rebuilt whenever their tracks change):
 and acceleration (and, for an accmotion track, its motion, which the F-curve
 itself cannot draw past the last mark) to the track's group;
 :func:`show_path` makes a curve object through three tracks used as x, y, z.
+
+Owns the track commands and displays; it edits tracks only through
+``FCurveTrack.user_replace`` and must not restore checkpoints itself.
 """
 
 from __future__ import annotations
@@ -28,6 +31,8 @@ import json
 import bpy
 import numpy as np
 
+from ..tracks.derivatives import accmotion_derivative_array, linear_derivative_array, \
+    spline_derivative_array
 from ..tracks.interp import accmotion_value, linear_value, spline_value
 from ..tracks.track import fmt_num
 from ..tracks.trkfile import read_trk, save_trk
@@ -60,15 +65,6 @@ def active_track(context, readonly=False):
     return FT.track_of_fcurve(fc, scene, readonly=readonly)
 
 
-def key_at(track, frame):
-    """The key of the mark whose keyframe is at ``frame`` (float32), or None."""
-    f = float(np.float32(frame))
-    for key in track.keys():
-        if float(np.float32(key)) == f:
-            return key
-    return None
-
-
 def selected_keys(track):
     """Keys of the marks with a selected keyframe on any of the track's
     F-curves (control point or handle), in key order."""
@@ -86,7 +82,7 @@ def selected_keys(track):
             kp.foreach_get(attr, s)
             sel |= s
         frames.update(co[0::2][sel].tolist())
-    return [k for k in track.keys() if float(np.float32(k)) in frames]
+    return [k for k in track.keys() if float(np.float32(track.frame_of(k))) in frames]
 
 
 def track_id(prog, name):
@@ -158,7 +154,7 @@ def sample(track, times, index=0):
         mask = track.manual_mask(times)
         if mask.any():                    # the F-curve itself beside manual keys
             fc = track.curve(0)
-            out[mask] = [fc.evaluate(t) for t in times[mask].tolist()]
+            out[mask] = [fc.evaluate(track.frame_of(t)) for t in times[mask].tolist()]
         return out
     if track.kind == FT.LINEAR:
         return linear_array(track, times, index)
@@ -179,11 +175,12 @@ def _marks(track):
 
 
 def insert_at(track, frame):
-    """Insert a mark at ``frame`` whose values keep the curve where it is: the
+    """Insert a mark at Graph Editor ``frame`` (track time
+    ``track.key_of(frame)``) whose values keep the curve where it is: the
     interpolated value (spline or linear), or for an accmotion track the
     position, velocity and acceleration of the motion there (which leaves the
     motion unchanged); tension, continuity and bias 0."""
-    key = float(frame)
+    key = track.key_of(frame)
     marks = _marks(track)
     if key in marks:
         raise TrackEditError(f"track '{track.name}' already has a mark at key {fmt_num(key)}")
@@ -352,7 +349,7 @@ def _times(track, scene, extend=False):
     keys = track.keys()
     lo, hi = keys[0], keys[-1]
     if extend:                        # accmotion goes on past its last mark
-        hi = max(hi + (hi - lo if hi > lo else 10.0), float(scene.frame_end))
+        hi = max(hi + (hi - lo if hi > lo else 10.0), track.key_of(scene.frame_end))
     if hi <= lo:
         hi = lo + 1.0
     count = min(MAX_SAMPLES, int((hi - lo) * SAMPLES_PER_FRAME) + 1)
@@ -361,15 +358,34 @@ def _times(track, scene, extend=False):
 
 def derived_values(track, what, times, index=0):
     """Samples of a derived curve (``velocity``, ``acceleration`` per frame,
-    or the accmotion ``motion``) of value/group ``index``."""
+    or the accmotion ``motion``) of value/group ``index``: the exact
+    derivatives of the interpolant, the numbers ``dspline``/``ddspline``,
+    ``dlinear`` and ``daccmotion`` give (tracks/derivatives.py); beside a
+    manual key of a spline track (where the F-curve itself is the curve) a
+    central difference of the F-curve."""
     times = np.asarray(times, float)
     if what == "motion":
         return accmotion_array(track, times, index)
+    order = 1 if what == "velocity" else 2
+    if track.kind == FT.SPLINE:
+        out = spline_derivative_array(track, times, order)
+        mask = track.manual_mask(times)
+        if mask.any():
+            out[mask] = _differences(track, times[mask], index, order)
+        return out
+    if track.kind == FT.LINEAR:
+        if order == 2:        # piecewise linear: no acceleration between keys
+            return np.where(np.isnan(times), np.nan, 0.0)
+        return linear_derivative_array(track, times, index)
+    return accmotion_derivative_array(track, times, index, order)
+
+
+def _differences(track, times, index, order):
     eps = 1e-3
     f0 = sample(track, times, index)
     fp = sample(track, times + eps, index)
     fm = sample(track, times - eps, index)
-    if what == "velocity":
+    if order == 1:
         return (fp - fm) / (2 * eps)
     return (fp - 2 * f0 + fm) / (eps * eps)
 
@@ -400,7 +416,7 @@ def _write_derived(track, scene, index):
         fc = compat.new_fcurve(scene, FT.derived_path(track.prog, track.name, what),
                                index=0, group=group)
         n = len(times)
-        x = times.astype(np.float32)
+        x = (times + track.frame_offset).astype(np.float32)      # frames
         y = values.astype(np.float32)
         hl = np.column_stack([x, y]).astype(np.float32)
         c = FT.Curve(x, y, hl, hl.copy(), np.full(n, FT.FREE, np.int32),

@@ -25,6 +25,10 @@ values that changed are taken over as changes at the current frame.
 This module also finds the add-on preferences (``operators/preferences.py``
 registers the class and tells this module its id) and turns preferences and
 scene settings into the keyword arguments of ``session.run_text``.
+
+Owns the control histories and the scene settings; the application
+handlers that call :func:`check_locators` and :func:`resync_controls` live
+in ``bridge/handlers.py`` (this module adds none).
 """
 
 from __future__ import annotations
@@ -34,14 +38,14 @@ import tempfile
 import types
 
 import bpy
-from bpy.app.handlers import persistent
-from bpy.props import (CollectionProperty, EnumProperty, FloatProperty, PointerProperty,
-                       StringProperty)
+from bpy.props import (BoolProperty, CollectionProperty, EnumProperty, FloatProperty,
+                       PointerProperty, StringProperty)
 from bpy.types import PropertyGroup
 
 from ..builtins import ui as pure_ui
 from ..errors import ScriptRuntimeError
-from . import add_handler, remove_handler, session as S
+from . import session as S
+from .ui_waits import AreaInputs
 
 DISPLAYS = (
     ("DEFAULT", "Default", "The display device chosen in the add-on preferences"),
@@ -122,6 +126,8 @@ class SCRIPT_ANIM_PG_control(PropertyGroup):
     min: FloatProperty(name="Minimum")
     max: FloatProperty(name="Maximum", default=1.0)
     items: StringProperty(name="Items", description="Menu items separated by '|'")
+    presses: StringProperty(name="Presses", description="Cycles of a button's presses in "
+                            "this run (undo takes a press back)")
     default_value: FloatProperty(name="Default")
     default_text: StringProperty(name="Default Text")
     choice: EnumProperty(name="Choice", items=_menu_items, get=_choice_get, set=_choice_set,
@@ -137,6 +143,9 @@ class SCRIPT_ANIM_PG_settings(PropertyGroup):
                            description="Where the display writes: a .rgs file for ReGIS, "
                                        "a folder for VS100 (empty: next to the .blend)")
     controls: CollectionProperty(type=SCRIPT_ANIM_PG_control)
+    overlay: BoolProperty(name="Interface Overlay", default=True,
+                          description="Draw the program's screen areas (menus, dials, bars, "
+                                      "plots, the prompt) over the 3D Viewport")
 
 
 classes = (SCRIPT_ANIM_PG_control, SCRIPT_ANIM_PG_settings)
@@ -189,7 +198,7 @@ def reset_items(scene, program=None):
         if program is None or item.program == program:
             if item.kind == "textfield":
                 item.text = item.default_text
-            elif item.kind in ("slider", "menu"):
+            elif item.kind in ("slider", "menu", "dial", "selection"):
                 item.value = item.default_value
 
 
@@ -209,11 +218,13 @@ def record(history, cycle, value):
     history[:] = [(c, v) for c, v in history if c < cycle] + [(cycle, value)]
 
 
-class BlenderUI(pure_ui.TerminalUI):
-    """Control values from the scene, locators from real positions (see module doc)."""
+class BlenderUI(AreaInputs, pure_ui.TerminalUI):
+    """Control values from the scene, locators from real positions (see module doc);
+    the screen areas' inputs and waits come from :class:`AreaInputs`."""
 
     def __init__(self, rt, session):
         super().__init__(rt)
+        self._areas_init()
         self.sets = {}                # --set is the terminal's; Blender has the panel
         self.session = session
         self.values = {}              # name -> history of float or str values
@@ -253,7 +264,28 @@ class BlenderUI(pure_ui.TerminalUI):
         return value if isinstance(value, str) else control.default
 
     def pressed(self, control):
-        return self.cycle in self.presses.get(control.name, ())
+        if control.name not in self.presses:       # first read in this run: no presses
+            self.presses[control.name] = []
+            self._store_presses(control)
+        return self.cycle in self.presses[control.name]
+
+    def _store_presses(self, control):
+        """Keep a button's presses in the scene, so that undo takes them back."""
+        global _quiet
+        scene = self.scene
+        if scene is None:
+            return
+        try:
+            item = ensure_item(scene, self.session.key, control)
+            text = ",".join(str(c) for c in self.presses.get(control.name, ()))
+            if item.presses != text:
+                _quiet += 1
+                try:
+                    item.presses = text
+                finally:
+                    _quiet -= 1
+        except (AttributeError, RuntimeError, TypeError):
+            pass          # writing not allowed here: the history stays in memory
 
     def prompt(self, text):
         self.prompts[self.cycle] = text
@@ -303,11 +335,32 @@ class BlenderUI(pure_ui.TerminalUI):
             self.values[name] = [(0, value)]
         else:
             record(hist, d, value)
+        self.answer(name, value)         # the answer of a wait_value / wait_text
 
     def press(self, name):
         """The panel's button ``name`` was pressed: 1 during the next cycle."""
         d = self._changed_at()
         self.presses[name] = [c for c in self.presses.get(name, []) if c < d] + [d]
+        control = (getattr(self.rt, "controls", None) or {}).get(name)
+        if control is not None:
+            self._store_presses(control)
+        self.answer(name, 1.0)           # the answer of a wait_button
+
+    def _find_item(self, name):
+        scene = self.scene
+        return find_item(scene, self.session.key, name) if scene is not None else None
+
+    @staticmethod
+    def _store_quiet(item, value):
+        """Write a stored control value without its update recording a change."""
+        global _quiet
+        if item is None:
+            return
+        _quiet += 1
+        try:
+            item.value = value
+        finally:
+            _quiet -= 1
 
     def check_locators(self):
         """Record locators that moved since they were last sampled; True if any.
@@ -315,7 +368,7 @@ class BlenderUI(pure_ui.TerminalUI):
         A move is measured from the last sample, not from the value at the
         current cycle: going back in time does not move anything."""
         moved = False
-        for name, hist in self.points.items():
+        for name, hist in list(self.points.items()):
             point = self.live_point(name)
             if point is None:
                 continue
@@ -323,6 +376,7 @@ class BlenderUI(pure_ui.TerminalUI):
             if max(abs(a - b) for a, b in zip(point, old)) > 1e-7:
                 record(hist, self._changed_at(), point)
                 moved = True
+                self.answer(name, point)         # the answer of a wait_locator
         return moved
 
     def resync(self):
@@ -339,7 +393,31 @@ class BlenderUI(pure_ui.TerminalUI):
             if value != value_at(hist, self.cycle):
                 self.changed(name, value)
                 changed = True
-        return changed
+        return self._resync_presses(scene) or changed
+
+    def _resync_presses(self, scene):
+        """Presses the undo took back (or redo gave back): the program runs
+        again from before the first one that differs."""
+        first = None
+        for name, cycles in self.presses.items():
+            item = find_item(scene, self.session.key, name)
+            if item is None:
+                continue
+            stored = [int(c) for c in item.presses.split(",") if c.strip()]
+            if stored != cycles:
+                diff = set(stored) ^ set(cycles)
+                d = min(diff)
+                first = d if first is None else min(first, d)
+                self.presses[name] = stored
+        if first is None:
+            return False
+        s = self.session
+        s.invalidate(first)
+        if s.done > first:                 # computed with the old presses: again
+            frame = scene.frame_current
+            s.seek(s.frame0 + first - 1)
+            s.seek(frame)
+        return True
 
 
 def blender_ui(rt):
@@ -396,7 +474,11 @@ def run_settings(scene, context=None):
     kind = display_kind(scene, prefs)
     paths = [bpy.path.abspath(p.strip()) for p in (prefs.search_paths or "").split(os.pathsep)
              if p.strip()]
+    # the default output (beside the .blend) is ours; a path stored in the
+    # scene is the file's, which an untrusted program may not write outside
+    # its folder (SPEC §11)
     options = {"display": kind, "output": output_path(scene, kind), "path": paths,
+               "output_granted": not scene.script_anim.output,
                "memory": int(getattr(prefs, "memory", 1024)) << 20}
     return {"trusted": bool(prefs.trusted), "budget": float(prefs.budget), "options": options}
 
@@ -427,50 +509,22 @@ def check_locators(scene=None):
     return moved
 
 
-@persistent
-def on_frame_change_post(scene, depsgraph=None):
-    try:
-        check_locators(scene)
-        tag_redraw()
-    except Exception as e:  # noqa: BLE001 - never raise into Blender
-        print(f"Script: internal error in the panel update: {type(e).__name__}: {e}")
-
-
-@persistent
-def on_depsgraph_update_post(scene, depsgraph=None):
-    try:
-        if check_locators(scene):
-            tag_redraw()
-    except Exception as e:  # noqa: BLE001
-        print(f"Script: internal error while reading locators: {type(e).__name__}: {e}")
-
-
-@persistent
-def on_undo(*_args):
-    try:
-        for sess in list(S.SESSIONS.values()):
-            ui = ui_of_session(sess)
-            if ui is not None:
-                ui.resync()
-        tag_redraw()
-    except Exception as e:  # noqa: BLE001
-        print(f"Script: internal error while restoring controls: {type(e).__name__}: {e}")
+def resync_controls():
+    """After an undo or redo: every session's controls take the stored values
+    back (changed ones become changes at the current frame)."""
+    for sess in list(S.SESSIONS.values()):
+        ui = ui_of_session(sess)
+        if ui is not None:
+            ui.resync()
+    tag_redraw()
 
 
 def register():
     bpy.types.Scene.script_anim = PointerProperty(type=SCRIPT_ANIM_PG_settings)
     pure_ui.HOST = blender_ui
-    add_handler("frame_change_post", on_frame_change_post)
-    add_handler("depsgraph_update_post", on_depsgraph_update_post)
-    add_handler("undo_post", on_undo)
-    add_handler("redo_post", on_undo)
 
 
 def unregister():
-    remove_handler("redo_post", on_undo)
-    remove_handler("undo_post", on_undo)
-    remove_handler("depsgraph_update_post", on_depsgraph_update_post)
-    remove_handler("frame_change_post", on_frame_change_post)
     if pure_ui.HOST is blender_ui:
         pure_ui.HOST = None
     if hasattr(bpy.types.Scene, "script_anim"):

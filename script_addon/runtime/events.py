@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import itertools
 
-from .memory import INSTANCE_BYTES
+from ..memory import INSTANCE_BYTES
 
 _serial = itertools.count(1)
 

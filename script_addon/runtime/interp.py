@@ -5,6 +5,10 @@ that compiled code runs in (``G``), the compile-time symbols, the built-in
 table bound to this session, the event trees being played, the object world,
 the viewing state and the display device. The terminal interpreter, the
 interactive prompt and the Blender bridge each drive one.
+
+Owns a session's namespace, its compile/run/play and its errors' positions;
+it imports no ``bpy``. The spellings of generated names come from
+``lang/names.py``.
 """
 
 from __future__ import annotations
@@ -13,7 +17,6 @@ import copy
 import gc
 import math
 import os
-import signal
 import sys
 import types
 from pathlib import Path
@@ -22,13 +25,19 @@ import numpy as _np
 
 from .. import builtins as _builtins_pkg  # noqa: F401  (registers the built-ins)
 from ..builtins.registry import BUILTINS
-from ..errors import (ProgramInterrupted, ScriptError, ScriptRuntimeError, ScriptTimeout,
+from ..errors import (ScriptError, ScriptRuntimeError, ScriptTimeout,
                       line_of)
+from ..lang import names
 from ..lang.compiler import Compiler, stack_depth
 from ..lang.parser import parse
-from ..lang.symbols import CONSTANTS, DEFAULTS, Symbols
-from . import events
-from .memory import DEFAULT_MEMORY, DEFAULT_OUTPUT, Budget, OutputBudget
+from ..lang.symbols import CONSTANTS, Symbols
+from ..devices import output_root
+from . import data, events
+from .fileaccess import FileAccess
+from ..memory import DEFAULT_MEMORY, DEFAULT_OUTPUT, NODE_BYTES, Budget, OutputBudget, \
+    track_bytes
+from .signals import Signals
+from .timeline import TopLevel
 from .userlib import USER_BUILTINS, load_user_builtins
 from . import watchdog as _watchdog
 from .watchdog import Watchdog
@@ -87,12 +96,8 @@ def _stop(ev, running):
     return events.stop(_event(ev), running)
 
 
-class _Play(Exception):
-    """Raised to unwind the top level when Blender binds a play (not an error)."""
-
-
-class Runtime:
-    """One Script session."""
+class Runtime(Signals):
+    """One Script session (its SIGINT/SIGTERM handling: :class:`.signals.Signals`)."""
 
     def __init__(self, out=None, options=None, trusted=True, budget=DEFAULT_BUDGET,
                  recursion_limit=DEFAULT_RECURSION, stdin=None, err=None):
@@ -115,11 +120,13 @@ class Runtime:
         self.compiler = Compiler(self.symbols, self.builtins)
         self.sources = {}            # filename -> source text (for carets)
         self.descriptions = {}       # (filename, line, col) -> "sqrt()"
+        self.subscripts = {}         # (filename, line, col) -> an array index's names
         self.watchdog = Watchdog()
         self.memory = Budget(self.options.get("memory", DEFAULT_MEMORY))
         self.output_budget = OutputBudget(self.options.get("output_limit", DEFAULT_OUTPUT))
-        self.roots = []              # root instances of plays (Blender keeps them)
-        self.play_hook = None        # Blender: bind instead of running cycles
+        self.tops = []               # Blender: top levels bound to the timeline
+        self.suspend_plays = False   # Blender: a play suspends the top level
+        self._statement_left = None  # the terminal: a statement's time left at its play
         self.frames_played = 0
         self.current_dir = None
         self._world = None
@@ -127,6 +134,13 @@ class Runtime:
         self.display = None
         self.track_factory = None
         self._pending_input = []
+        self.files = FileAccess(self)
+        # the data finder: ``rt.find_data(name, ext)`` is the path of data file
+        # ``name``, under the file rules of .fileaccess (a host may wrap it,
+        # keeping its ``check_read``)
+        self.find_data = self.files
+        if self.options.get("output_granted"):
+            self.files.grant_write(output_root(self.options))
         self.G = {"__builtins__": {}}
         self._bind_helpers()
         for b in self.builtins:
@@ -139,9 +153,10 @@ class Runtime:
                  _S_fmod=_fmod, _S_pow=_pow, _S_arm=self._arm,
                  _S_start=events.start, _S_stop=_stop, _S_play=self._play,
                  _S_kill=events.Instance.kill)
+        G.update(data.HELPERS)
 
     def _bind(self, b):
-        self.G["b_" + b.name] = types.MethodType(b.fn, self) if b.rt else b.fn
+        self.G[names.builtin(b.name)] = types.MethodType(b.fn, self) if b.rt else b.fn
 
     def add_builtin(self, b):
         """Add a session-only built-in (user Python built-ins, the UI layer)."""
@@ -242,29 +257,11 @@ class Runtime:
                 dirs.append(Path(p))
         return dirs
 
-    def find_data(self, name, ext=""):
-        """Path of data file ``name`` (``ext`` added when it has no suffix)."""
-        candidates = [name]
-        if ext and not Path(name).suffix:
-            candidates = [name + ext, name]
-        for cand in candidates:
-            p = Path(cand)
-            if p.is_absolute():
-                if p.is_file():
-                    return p
-                continue
-            for d in self.search_dirs() + [Path.cwd()]:
-                q = d / p
-                if q.is_file():
-                    return q
-        where = ", ".join(str(d) for d in self.search_dirs()) or str(Path.cwd())
-        raise ScriptRuntimeError(f"data file '{candidates[0]}' not found (searched {where})")
-
     @property
     def globals(self):
         """Script globals by Script name."""
         G = self.G
-        return {n: G.get("v_" + n) for n in self.symbols.globals}
+        return {n: G.get(names.var(n)) for n in self.symbols.globals}
 
     # ------------------------------------------------------------- running
     def compile(self, text, filename="<input>", line_offset=0):
@@ -314,9 +311,11 @@ class Runtime:
         for name, t in unit.new_globals.items():
             key = "v_" + name
             if key not in G:
-                G[key] = self.new_track(name) if t == "track" else DEFAULTS[t]
+                G[key] = data.initial_value(t, name, self.new_track)
         for (line, col), desc in unit.descriptions.items():
             self.descriptions[(unit.filename, line, col)] = desc
+        for (line, col), info in unit.subscripts.items():
+            self.subscripts[(unit.filename, line, col)] = info
         exec(unit.code, G)               # defines f_*, _S_act_*, _S_new_*, _S_unit
         for layout in unit.scripts:
             G["s_" + layout.name] = events.ScriptDef(
@@ -325,8 +324,28 @@ class Runtime:
         self._unit = G.pop("_S_unit")
 
     def _exec_unit(self):
-        fn, self._unit = self._unit, None
-        self.call_guarded(fn)
+        """Run the installed unit's top level (SPEC §6): in the terminal each
+        play runs until its tree has stopped, then the top level goes on; with
+        ``suspend_plays`` (Blender) it runs up to its first play and is kept in
+        :attr:`tops`, for the timeline to drive (runtime/timeline.py)."""
+        top = TopLevel(self._unit, self._unit.__code__.co_filename)
+        self._unit = None
+        if self.suspend_plays:
+            if self.call_guarded(top.resume) is not None:
+                self.tops.append(top)
+            return top
+        try:
+            while self.call_guarded(top.resume) is not None:
+                self.call_guarded(self.run_play, top.root)
+        finally:
+            self._statement_left = None
+        return top
+
+    @property
+    def roots(self):
+        """The root instance of the current (or last) play of each top level
+        bound to the timeline (Blender)."""
+        return [top.root for top in self.tops if top.root is not None]
 
     def call_guarded(self, fn, *args):
         """Run compiled code under the runaway guard; errors become ScriptErrors."""
@@ -334,7 +353,6 @@ class Runtime:
         depth = stack_depth()
         # the limit is relative to where Script code starts, so it holds as set
         sys.setrecursionlimit(depth + self.recursion_limit + 200)
-        self._rec_base = depth
         # huge but finite values (a viewpoint at 1e308) overflow in numpy's
         # geometry: the drawing degenerates, no warning text reaches the user.
         # Set here and reset after the guard is disarmed: no code of ours runs
@@ -342,8 +360,6 @@ class Runtime:
         numpy_errors = _np.seterr(all="ignore")
         try:
             return fn(*args)
-        except _Play:
-            return None
         except ScriptTimeout as e:
             self.watchdog.disarm()       # first: the guard raises again until disarmed
             raise self._translate(e) from None
@@ -359,18 +375,26 @@ class Runtime:
             _np.seterr(**numpy_errors)
 
     def _arm(self):
+        left = self._statement_left
+        if left is not None:             # the terminal, resuming after a play:
+            self._statement_left = None  # the statement's clock goes on
+            self.watchdog.resume(left)
+            return
         self.watchdog.arm(self.budget)
 
     # --------------------------------------------------------------- play
-    def _play(self, script, *args):
+    def _play(self, top, pc, script, *args):
+        """``play`` (compiled top level): the new root; the top level resumes
+        at block ``pc`` once its tree has stopped."""
         root = events.start(None, script, *args)
-        if self.play_hook is not None:
-            self.play_hook(root)
-            return 0.0
-        left = self.watchdog.pause()     # the cycles have budgets of their own
-        self.run_play(root)
-        self.watchdog.resume(left)       # the statement's time goes on from there
-        return 0.0
+        top.pc = pc
+        if not self.suspend_plays:
+            # the terminal: the statement's clock stops while its play runs
+            # (the cycles have budgets of their own) and goes on with the time
+            # it had left when the top level resumes (see _arm)
+            left = self.watchdog.pause()
+            self._statement_left = left if left is not None else self.budget
+        return root
 
     def run_play(self, root, frames=None):
         """Run cycles of ``root`` until it stops, is interrupted or hits the limit."""
@@ -399,58 +423,6 @@ class Runtime:
                 self.memory.stopped(events.held_bytes(root))
         return count
 
-    def cycle(self, root):
-        """One guarded activation cycle of ``root`` (Blender's frame handler)."""
-        def one():
-            self.watchdog.arm(self.budget)
-            events.activate(root)
-        self.call_guarded(one)
-
-    def install_signals(self):
-        """The terminal program: SIGINT and SIGTERM are the session's for its
-        whole run (not only during plays); returns the function that undoes it."""
-        return self._install_signals()
-
-    def _install_signals(self):
-        import threading
-        if threading.current_thread() is not threading.main_thread() or \
-                self.options.get("no_signals"):
-            return lambda: None
-
-        def handler(signum, frame):
-            self._note_signal(signum)
-
-        old = {}
-        for sig in (signal.SIGINT, signal.SIGTERM):
-            try:
-                old[sig] = signal.signal(sig, handler)
-            except (ValueError, OSError):
-                pass
-
-        def restore():
-            for sig, h in old.items():
-                signal.signal(sig, h)
-        return restore
-
-    def _note_signal(self, signum):
-        """SIGINT/SIGTERM: the first during a play makes intr() 1 and stays
-        pending (no play resets it); a second one while it is pending, or one
-        outside a play (no script can see it), ends the program at once."""
-        self._interrupts += 1
-        self.interrupted = True
-        if self._interrupts >= 2 or not self._in_play:
-            raise ProgramInterrupted(signum)
-
-    def clear_interrupts(self):
-        """Forget pending signals (the interactive prompt, after a statement)."""
-        self._interrupts = 0
-        self.interrupted = False
-
-    def interrupt(self):
-        """Blender's Stop button / an external request: intr() becomes true."""
-        self._interrupts += 1
-        self.interrupted = True
-
     # ------------------------------------------------------------ errors
     def _script_frames(self, tb):
         frames = []
@@ -470,10 +442,11 @@ class Runtime:
 
     def _context(self, frames):
         for frame, code, _ in reversed(frames):
-            if code.co_name.startswith("_S_act_"):
-                t = frame.f_locals.get("v_t")
+            script = names.script_of_activation(code.co_name)
+            if script is not None:
+                t = frame.f_locals.get(names.var("t"))
                 tt = f", t={t:g}" if isinstance(t, float) else ""
-                return f"in script {code.co_name[7:]}{tt}"
+                return f"in script {script}{tt}"
         return None
 
     def _locate(self, err, exc):
@@ -497,15 +470,25 @@ class Runtime:
     def _translate_located(self, e):
         frames = self._script_frames(e.__traceback__)
         desc = ""
+        index = None
         if frames:
-            _, code, lasti = frames[-1]
+            frame, code, lasti = frames[-1]
             line, col = self._position(code, lasti)
             desc = self.descriptions.get((code.co_filename, line, col), "")
+            index = self.subscripts.get((code.co_filename, line, col))
         where = f" in {desc}" if desc else ""
         if isinstance(e, ScriptTimeout):
             self.watchdog.consume()
-            msg = (f"time budget of {self.budget:g} s exceeded: endless loop? "
-                   "(raise it with --budget)")
+            hint = self.options.get("budget_hint") or "raise it with --budget"
+            msg = f"time budget of {self.budget:g} s exceeded: endless loop? ({hint})"
+        elif isinstance(e, KeyError) and index is not None:
+            label, size, pyname = index
+            if size is None and pyname:
+                arr = frame.f_locals.get(pyname, self.G.get(pyname))
+                size = len(arr) if isinstance(arr, dict) else None
+            err = data.index_error(label, e.args[0] if e.args else None, size)
+            err.__cause__ = e
+            return self._locate(err, e)
         elif isinstance(e, ZeroDivisionError):
             msg = "division by zero"
         elif isinstance(e, ValueError):
@@ -529,42 +512,62 @@ class Runtime:
 
     # ------------------------------------------------------------ state
     def snapshot(self):
-        """A deep copy of the program state: globals, event trees, world."""
+        """A deep copy of the program state: globals, the top levels bound to
+        the timeline (where each stands, its play's event tree), the world."""
         user = {k: v for k, v in self.G.items() if k.startswith("v_")}
-        state = copy.deepcopy((user, self.roots, self.view))
+        memo = {}
+        self._prime(user, self.roots, memo)
+        state = copy.deepcopy((user, self.tops, self.view), memo)
         world = self._world.snapshot() if self._world is not None and \
             hasattr(self._world, "snapshot") else None
         return state, world
 
     def restore(self, snap):
-        (user, roots, view), world = snap
+        (user, tops, view), world = snap
         # tracks keep their identity (a Blender track is its F-curves): the live
         # track takes the snapshot's marks, and references to it stay references
         memo = {}
         for key, value in user.items():
             live = self.G.get(key)
-            if value is not live and hasattr(value, "assign") and hasattr(live, "assign"):
-                if live.marks() != value.marks() or live.nvalues != value.nvalues:
-                    live.assign(value)
-                memo[id(value)] = live
-        user, roots, view = copy.deepcopy((user, roots, view), memo)
+            pairs = zip(data.tracks_in(value), data.tracks_in(live)) \
+                if value.__class__ is dict else [(value, live)]
+            for value, live in pairs:      # a track, or the tracks of a track array
+                if value is not live and hasattr(value, "assign") and hasattr(live, "assign"):
+                    if live.marks() != value.marks() or live.nvalues != value.nvalues:
+                        live.assign(value)
+                    memo[id(value)] = live
+        self._prime(user, [top.root for top in tops if top.root is not None], memo)
+        user, tops, view = copy.deepcopy((user, tops, view), memo)
         self.G.update(user)
-        self.roots = roots
+        self.tops = tops
         self.view = view
-        self._recount_memory(roots)
+        self._recount_memory(self.roots)
         if world is not None:
             self._world.restore(world)
 
     def _recount_memory(self, roots):
         """After a restore: what the tracks, objects and events hold now."""
-        from .memory import NODE_BYTES, track_bytes
         memory = self.memory
         memory.set_events(sum(events.held_bytes(r) for r in roots))
-        for value in self.G.values():
+        for key, value in self.G.items():
+            if not key.startswith("v_"):
+                continue
             if hasattr(value, "marks") and hasattr(value, "nvalues"):
                 memory.set(id(value), track_bytes(value))
+            elif value.__class__ is dict:          # a track array
+                for t in data.tracks_in(value):
+                    memory.set(id(t), track_bytes(t))
         if self._world is not None:
             memory.set("objects", len(self._world) * NODE_BYTES)
+
+    @staticmethod
+    def _prime(user, roots, memo):
+        """Fast copies of the plain arrays of globals and script memories."""
+        values = list(user.values())
+        for root in roots:
+            for inst, _ in events.walk(root):
+                values.extend(inst.m)
+        data.prime_copies(values, memo)
 
     def close(self):
         """End of session: close the display device."""

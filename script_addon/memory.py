@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import re
 
-from ..errors import ScriptRuntimeError
+from .errors import ScriptRuntimeError
 
 GiB = 1 << 30
 DEFAULT_MEMORY = GiB        # what a program's tracks, events, objects, screen hold
