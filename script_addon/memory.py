@@ -31,6 +31,7 @@ MARK_BYTES = 96             # one track mark, plus 8 per value
 INSTANCE_BYTES = 256        # one script instance, plus 16 per memory slot
 NODE_BYTES = 1024           # one object node (matrices, names, events)
 SEGMENT_BYTES = 64          # one line on the display's screen
+ELEMENT_BYTES = 80          # one element of an array (a dict entry and its value)
 
 _SIZE = re.compile(r"\s*(\d+(?:\.\d*)?)\s*([kKmMgGtT]?)(?:i?[bB])?\s*\Z")
 _UNITS = {"": 1, "k": 1 << 10, "m": 1 << 20, "g": 1 << 30, "t": 1 << 40}
@@ -121,6 +122,14 @@ class OutputBudget:
                 f"display output limit of {format_size(self.limit)} reached: this frame "
                 f"would write {nbytes} more bytes (raise it with --output-limit)")
         self.written += nbytes
+
+
+def array_bytes(dims) -> int:
+    """An array of sizes ``dims`` (a global's, at its declaration)."""
+    n = 1
+    for d in dims:
+        n *= int(d or 0)
+    return n * ELEMENT_BYTES
 
 
 def track_bytes(track) -> int:

@@ -11,8 +11,8 @@ import pytest
 from script_addon.builtins.registry import Builtin, parse_sig
 from script_addon.cli import main
 from script_addon.errors import ScriptError
-from script_addon.runtime.interp import Runtime
 from script_addon.memory import Budget, parse_size
+from script_addon.runtime.interp import Runtime
 
 MiB = 1 << 20
 
@@ -32,6 +32,18 @@ def error_of(rt, src):
     with pytest.raises(ScriptError) as info:
         rt.run_source(textwrap.dedent(src).lstrip("\n"), "m.s")
     return info.value
+
+
+def test_global_arrays_are_counted_at_their_declaration():
+    rt, _ = runtime(memory=100 * MiB)
+    err = error_of(rt, '''
+        real a[1000000];
+        real b[1000000];
+    ''')
+    assert "memory budget of 100 MiB exceeded by array 'b'" in err.message
+    assert (err.file, err.line, err.col) == ("m.s", 2, 6)
+    rt.run_source("real b[10];\nb[3] = 1;\n", "again.s")    # the session goes on
+    assert rt.globals["b"][3] == 1.0
 
 
 def test_a_track_that_grows_without_end_stops_at_the_budget():

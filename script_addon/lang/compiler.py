@@ -61,6 +61,7 @@ class Unit:
     code: object
     filename: str
     new_globals: dict = field(default_factory=dict)   # name -> type, declared here
+    declared: dict = field(default_factory=dict)      # name -> (line, col) of that
     functions: list = field(default_factory=list)     # names defined here
     scripts: list = field(default_factory=list)       # ScriptLayout
     descriptions: dict = field(default_factory=dict)  # (line, col) -> "call to sqrt"
@@ -229,6 +230,7 @@ class Compiler(DataCompiler):
             if old is None:
                 self.symbols.globals[item.name] = t
                 self.unit.new_globals[item.name] = t
+                self.unit.declared[item.name] = (item.line, item.col)
             self._visible[item.name] = t
             if item.init is not None:
                 out.extend(self._assign_stmt(item, item.name, "=", item.init, self.top))

@@ -35,7 +35,7 @@ from ..devices import output_root
 from . import data, events
 from .fileaccess import FileAccess
 from ..memory import DEFAULT_MEMORY, DEFAULT_OUTPUT, NODE_BYTES, Budget, OutputBudget, \
-    track_bytes
+    array_bytes, track_bytes
 from .signals import Signals
 from .timeline import TopLevel
 from .userlib import USER_BUILTINS, load_user_builtins
@@ -311,6 +311,8 @@ class Runtime(Signals):
         for name, t in unit.new_globals.items():
             key = "v_" + name
             if key not in G:
+                if data.is_array(t):     # counted before it is made
+                    self._hold_array(unit, key, name, t)
                 G[key] = data.initial_value(t, name, self.new_track)
         for (line, col), desc in unit.descriptions.items():
             self.descriptions[(unit.filename, line, col)] = desc
@@ -322,6 +324,17 @@ class Runtime(Signals):
                 layout.name, G.pop("_S_act_" + layout.name), G.pop("_S_new_" + layout.name),
                 layout, self.memory)
         self._unit = G.pop("_S_unit")
+
+    def _hold_array(self, unit, key, name, t):
+        try:
+            self.memory.hold(key, array_bytes(t.dims), f"array '{name}'")
+        except ScriptError as e:
+            for n in unit.new_globals:   # the unit did not run: its globals are not declared
+                if names.var(n) not in self.G:
+                    self.symbols.globals.pop(n, None)
+            line, col = unit.declared.get(name, (1, 1))
+            src = line_of(self.sources.get(unit.filename, ""), line)
+            raise e.located(unit.filename, line, col, src) from None
 
     def _exec_unit(self):
         """Run the installed unit's top level (SPEC §6): in the terminal each
