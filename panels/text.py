@@ -204,7 +204,8 @@ class TEXT_PT_script_run(_ScriptTab, Panel):
             return
         for line in status_lines(sess, scene):
             layout.label(text=line)
-        why = untrusted_lines(sess, _trust_from_ui(context))
+        # the preferences are looked at only when there is something to say
+        why = untrusted_lines(sess) and untrusted_lines(sess, _trust_from_ui(context))
         if why:
             _lines_box(layout, why, alert=True)
             row = layout.row()
