@@ -87,7 +87,7 @@ def test_lookat_frame_properties(vx, vy, vz, rx, ry, rz, roll):
     # straight up or down); roll turns up about the view normal
     v0 = Viewing()
     v0.lookat(vx, vy, vz, rx, ry, rz, 0.0)
-    assert np.dot(v0.up, (0, 0, 1)) >= -1e-12
+    assert np.dot(v0.up, (0, 0, 1)) >= -1e-9     # 1e-11 seen looking almost straight down
     assert np.dot(v0.right, (0, 0, 1)) == pytest.approx(0, abs=1e-9)
     assert np.dot(v.up, v0.up) == pytest.approx(math.cos(roll), abs=1e-9)
     assert np.dot(v.up, -v0.right) == pytest.approx(math.sin(roll), abs=1e-9)
