@@ -391,6 +391,8 @@ class Runtime(Signals):
         left = self._statement_left
         if left is not None:             # the terminal, resuming after a play:
             self._statement_left = None  # the statement's clock goes on
+            if left <= 0.001:            # its deadline passed (outside the windows
+                raise ScriptTimeout("time budget exceeded")   # the alarm can hit)
             self.watchdog.resume(left)
             return
         self.watchdog.arm(self.budget)
@@ -405,8 +407,7 @@ class Runtime(Signals):
             # the terminal: the statement's clock stops while its play runs
             # (the cycles have budgets of their own) and goes on with the time
             # it had left when the top level resumes (see _arm)
-            left = self.watchdog.pause()
-            self._statement_left = left if left is not None else self.budget
+            self._statement_left = self.watchdog.pause()   # None: no guard (--budget 0)
         return root
 
     def run_play(self, root, frames=None):
