@@ -21,7 +21,7 @@ from pathlib import Path
 from .errors import ScriptError, UsageError
 from .farm.entry import farm_entry
 from .lang.parser import Incomplete
-from .options import parse_frames, run_options
+from .options import check_limits, parse_frames, run_options
 from .runtime.interp import DEFAULT_BUDGET, DEFAULT_RECURSION, Runtime
 from .runtime.userlib import USER_BUILTINS  # noqa: F401  (the auto-loaded module's name)
 
@@ -43,6 +43,12 @@ def build_parser():
                         "(default 10; 0 disables the runaway guard)")
     p.add_argument("--recursion", type=int, metavar="N",
                    help="maximum depth of nested Script calls (default 2000)")
+    p.add_argument("--memory", metavar="SIZE",
+                   help="memory budget of the program: bytes, or with K, M, G "
+                        "(default 1G; 0 is no limit)")
+    p.add_argument("--output-limit", metavar="SIZE",
+                   help="what the display may write to disk: bytes, or with K, M, G "
+                        "(default 1G; 0 is no limit)")
     p.add_argument("--untrusted", action="store_true",
                    help="sh() does nothing and Python built-ins are not loaded")
     p.add_argument("--builtins", action="append", default=[], metavar="FILE.py",
@@ -75,6 +81,7 @@ def build_parser():
 
 
 def make_runtime(args, out=None, err=None, stdin=None):
+    check_limits(args)
     first, frames = parse_frames(args.frames)
     if first is not None and not args.render:
         raise UsageError("--frames A:B needs --render; use --frames N in the terminal")
@@ -133,6 +140,7 @@ def repl(rt, stdin, stdout, stderr):
             stderr.write(e.format() + "\n")
         except KeyboardInterrupt:
             stderr.write("interrupted\n")
+            rt.clear_interrupts()        # at the prompt a signal ends the statement
         buf = []
         stdout.flush()
     return 0
@@ -172,12 +180,14 @@ def main(argv=None, stdin=None, stdout=None, stderr=None):
     except ScriptError as e:
         stderr.write(e.format() + "\n")
         return 1
+    restore_signals = None
     try:
         files = args.files
         if not files:
             if stdin.isatty():
                 return repl(rt, stdin, stdout, stderr)
             files = ["-"]
+        restore_signals = rt.install_signals()
         for f in files:
             if f == "-":
                 rt.current_dir = os.getcwd()
@@ -195,14 +205,18 @@ def main(argv=None, stdin=None, stdout=None, stderr=None):
         stdout.flush()
         stderr.write(e.format() + "\n")
         return 1
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as e:
+        stdout.flush()
         stderr.write("script: interrupted\n")
-        return 1
+        return getattr(e, "status", 130)     # 128 + SIGINT, or + SIGTERM
     finally:
         try:
             rt.close()
         except ScriptError as e:
             stderr.write(e.format() + "\n")
+        finally:
+            if restore_signals is not None:
+                restore_signals()
         stdout.flush()
 
 

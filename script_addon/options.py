@@ -2,8 +2,9 @@
 
 Owns: reading ``--frames`` and ``--set`` and the run options both the terminal
 and ``--render`` give a :class:`~script_addon.runtime.interp.Runtime`
-(display, output, controls, data folders). Pure: imports nothing of the
-package but ``errors``; it must not import ``cli`` (which builds the
+(display, output, controls, data folders, memory and output limits), and
+checking ``--budget``, ``--recursion``, ``--builtins``. Pure: imports nothing
+of the package but ``errors`` and ``memory`` (sizes); it must not import ``cli`` (which builds the
 command line and dispatches ``--render``) nor anything that touches ``bpy``.
 """
 
@@ -12,6 +13,7 @@ from __future__ import annotations
 import os
 
 from .errors import UsageError
+from .memory import parse_size
 
 #: ``--render`` without ``--frames``: cycles run ahead to find the end of a
 #: program (its frames are rendered); past them it goes on, and the scene's
@@ -50,6 +52,42 @@ def parse_sets(items):
     return out
 
 
+MAX_BUDGET = 1e6            # seconds (setitimer and the deadline stay exact)
+MAX_RECURSION = 1000000     # nested Script calls
+
+
+def check_limits(args):
+    """--budget, --recursion and --builtins values that cannot work are usage errors."""
+    import math
+    b = args.budget
+    if b is not None and not (math.isfinite(b) and 0 <= b <= MAX_BUDGET):
+        raise UsageError(f"--budget takes seconds from 0 (no guard) to {MAX_BUDGET:g}, "
+                         f"not {b!r}")
+    r = args.recursion
+    if r is not None and not 1 <= r <= MAX_RECURSION:
+        raise UsageError(f"--recursion takes a whole number from 1 to {MAX_RECURSION}, not {r}")
+    for f in args.builtins:
+        if not os.path.isfile(f):
+            raise UsageError(f"--builtins: no such file: {f}")
+        if not f.endswith(".py"):
+            raise UsageError(f"--builtins takes a Python module (FILE.py), not {f}")
+
+
+def size_options(args):
+    """``{"memory": bytes, "output_limit": bytes}`` from --memory, --output-limit."""
+    out = {}
+    for key, flag in (("memory", "--memory"), ("output_limit", "--output-limit")):
+        text = getattr(args, key, None)
+        if text is None:
+            continue
+        try:
+            out[key] = parse_size(text)
+        except ValueError:
+            raise UsageError(f"{flag} takes a size in bytes, or with K, M or G "
+                             f"(1G, 512M; 0 is no limit), not {text!r}") from None
+    return out
+
+
 def run_options(args):
     """The ``Runtime`` options the terminal and ``--render`` share: the display
     device (``--display``, else ``$SCRIPT_DISPLAY``, else none), its
@@ -64,4 +102,5 @@ def run_options(args):
         "set": parse_sets(args.set),
         "path": list(args.path),
         "budget_hint": "raise it with --budget",
+        **size_options(args),
     }

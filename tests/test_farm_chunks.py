@@ -180,7 +180,6 @@ def test_farm_without_dask_says_how_to_install_it(tmp_path, monkeypatch):
 
 
 @pytest.mark.parametrize("argv, message", [
-    (["--render", "o", "--farm", "local:2"], "--farm needs --frames A:B"),
     (["--farm", "local:2", "--frames", "1:4"], "--farm needs --render DIR"),
     (["--render", "o", "--farm", "local:2", "--frames", "1:4", "--blend", "x.blend"],
      "--blend does not go with --farm"),

@@ -237,8 +237,11 @@ def test_budget_is_armed_per_top_level_statement_and_per_cycle():
     assert calls == [3.0, 3.0, 3.0]
     calls.clear()
     rt.run_source("script s() { if (t == 4) stop; }\nplay s();", "b.s")
-    # the play statement, its 5 cycles, and the top level resuming after it
-    assert len(calls) == 1 + 5 + 1
+    # the play statement, its 5 cycles, then the statement's own time goes on
+    # with what was left of its budget (cycles do not reset it) when the top
+    # level resumes after the play
+    assert len(calls) == 1 + 5 + 1 and calls[:6] == [3.0] * 6
+    assert 0 < calls[6] <= 3.0
 
 
 def test_a_runaway_top_level_loop_around_a_play_is_stopped():

@@ -40,6 +40,8 @@ import importlib
 
 import bpy
 
+from ..runtime.watchdog import restore_signal
+
 #: Names of the bridge's family modules (``script_addon/bridge/NAME.py``),
 #: registered in this order by :func:`register`. Add one line per module.
 #: Application handlers are all in ``handlers`` (their order is written there).
@@ -157,6 +159,7 @@ def register() -> None:
 def unregister() -> None:
     _state["registered"] = False
     unregister_modules(_modules)
+    restore_signal()                # SIGALRM is again what it was before us
 
 
 def is_registered() -> bool:

@@ -66,7 +66,7 @@ from mathutils import Vector
 from .. import bridge
 from ..errors import ScriptError, UsageError
 from .. import options as _options
-from ..options import parse_frames, run_options
+from ..options import check_limits, parse_frames, run_options
 from ..runtime.progress import TerminalBar
 from . import session as S
 from .handlers import on_frames_written
@@ -225,6 +225,7 @@ def render_main(args, stdout, stderr, report=None):
     status. A farm chunk passes ``report`` (see :func:`_script_error`) and
     sets ``args.span_end``, the last frame of the whole farm range, so that
     every chunk frames the same camera as one process would."""
+    check_limits(args)
     if len(args.files) != 1 or args.files[0] == "-":
         raise UsageError("--render takes exactly one program file")
     path = os.path.abspath(args.files[0])

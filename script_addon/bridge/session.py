@@ -47,6 +47,7 @@ from .mirror import BlenderWorld, Mirror
 
 CHECKPOINT_EVERY = 20          # cycles between checkpoints
 LOG_LINES = 2000
+LOG_WIDTH = 4096               # longer lines (and unfinished ones) wrap: bounded log
 PROP_SESSIONS = "script_sessions"
 BUDGET_HINT = "raise it in Edit > Preferences > Add-ons > Script > Time Budget"
 
@@ -60,6 +61,19 @@ def _watchdog():
         from ..runtime.watchdog import Watchdog
         _WATCHDOG.append(Watchdog())
     return _WATCHDOG[0]
+
+
+def _wrapped(lines):
+    """``lines`` with every line longer than LOG_WIDTH cut into pieces (only
+    the last LOG_LINES pieces are kept anyway)."""
+    for line in lines:
+        if len(line) <= LOG_WIDTH:
+            yield line
+            continue
+        start = max(0, len(line) - LOG_WIDTH * LOG_LINES)
+        start -= start % LOG_WIDTH
+        for i in range(start, len(line), LOG_WIDTH):
+            yield line[i:i + LOG_WIDTH]
 
 
 class Session:
@@ -145,10 +159,16 @@ class Session:
             return
         if self.echo is not None:
             self.echo(text)
-        text = self._partial + text
-        lines = text.split("\n")
-        self._partial = lines.pop()
-        self.log.extend(lines)
+        # the unfinished line is at most LOG_WIDTH long, so a program that
+        # prints without newlines costs the same per print at every frame
+        lines = (self._partial + text).split("\n")
+        partial = lines.pop()
+        if len(partial) > LOG_WIDTH:
+            cut = len(partial) - len(partial) % LOG_WIDTH
+            lines.append(partial[:cut])
+            partial = partial[cut:]
+        self._partial = partial
+        self.log.extend(_wrapped(lines))
 
     def _write_err(self, text):
         if self.echo_err is not None:

@@ -55,7 +55,7 @@ DISPLAYS = (
 )
 #: Preferences when the add-on's preferences cannot be found (tests, scripts).
 DEFAULT_PREFERENCES = types.SimpleNamespace(search_paths="", display="NONE",
-                                            budget=10.0, trusted=True)
+                                            budget=10.0, trusted=True, memory=1024)
 #: The add-on's package name, set by operators/preferences.py on register.
 PREFERENCES_ID = None
 
@@ -478,7 +478,8 @@ def run_settings(scene, context=None):
     # scene is the file's, which an untrusted program may not write outside
     # its folder (SPEC §11)
     options = {"display": kind, "output": output_path(scene, kind), "path": paths,
-               "output_granted": not scene.script_anim.output}
+               "output_granted": not scene.script_anim.output,
+               "memory": int(getattr(prefs, "memory", 1024)) << 20}
     return {"trusted": bool(prefs.trusted), "budget": float(prefs.budget), "options": options}
 
 

@@ -24,6 +24,7 @@ from ..devices.base import DISPLAY_HEIGHT, DISPLAY_WIDTH
 from ..errors import ScriptRuntimeError
 from ..interface.layout import layout
 from ..interface.strokes import layout_lines
+from ..memory import SEGMENT_BYTES
 from ..view.pipeline import view_of
 from ..view.wireframe import wireframe_colored
 from .registry import builtin
@@ -35,6 +36,13 @@ def _muted(rt) -> bool:
     """Is the display muted (re-run cycles inside Blender)?"""
     mute = (getattr(rt, "options", None) or {}).get("mute_display")
     return bool(mute() if callable(mute) else mute)
+
+
+def _hold(rt, dev):
+    """Tell the memory budget how many lines the display holds now."""
+    memory = getattr(rt, "memory", None)
+    if memory is not None:
+        memory.hold("display", dev.segments * SEGMENT_BYTES, "the lines on the display")
 
 
 def _device(rt, name):
@@ -55,7 +63,9 @@ def initdisplay(rt):
     if dev is not None and not dev.closed:
         dev.clear()
     else:
-        open_display(rt)
+        dev = open_display(rt)
+        dev.output_budget = getattr(rt, "output_budget", None)
+    _hold(rt, dev)
     return 0.0
 
 
@@ -63,7 +73,9 @@ def initdisplay(rt):
 def cleardisplay(rt):
     if _muted(rt):
         return 0.0
-    _device(rt, "cleardisplay").clear()
+    dev = _device(rt, "cleardisplay")
+    dev.clear()
+    _hold(rt, dev)
     return 0.0
 
 
@@ -74,6 +86,7 @@ def flushdisplay(rt):
     dev = _device(rt, "flushdisplay")
     _draw_areas(rt, dev)
     dev.flush()
+    _hold(rt, dev)
     return 0.0
 
 
@@ -107,6 +120,7 @@ def displayline(rt, x0, y0, x1, y1):
     if not all(math.isfinite(v) for v in (x0, y0, x1, y1)):
         raise ScriptRuntimeError("displayline: coordinates must be finite numbers")
     dev.line(x0, y0, x1, y1)
+    _hold(rt, dev)
     return 0.0
 
 
@@ -121,4 +135,5 @@ def displayobj(rt, name):
         raise ScriptRuntimeError(f"displayobj: no object named {name!r}")
     segs, colors = wireframe_colored(view_of(rt), world.geometry(name))
     dev.lines(segs, colors)
+    _hold(rt, dev)
     return 0.0

@@ -14,7 +14,10 @@ colour) or not (vs100 is one bit per pixel).
 
 Subclasses implement ``_erase()``, ``_draw(segs, colors)`` (the segments added
 since the last flush, an (m, 4) float array, already clipped, and their (m, 3)
-colours), ``_emit()`` and ``_finish()``.
+colours), ``_emit()``, ``_finish()`` and ``frame_bytes()`` (what the next
+``_emit`` writes). ``segments`` counts the lines the device holds in memory
+(for the memory budget); ``output_budget``, when set, is charged with every
+frame before it is written (``--output-limit``).
 """
 
 from __future__ import annotations
@@ -45,10 +48,13 @@ class Device:
     """Base class; see the module docstring."""
 
     kind = "none"
+    keeps_screen = False         # True: the lines stay in memory until a clear
 
     def __init__(self):
         self.frames = 0          # frames emitted so far
         self.closed = False
+        self.segments = 0        # lines held in memory
+        self.output_budget = None
         self._pending = []       # clipped (m, 4) arrays not yet drawn
         self._dirty = False      # drawn or erased since the last flush
 
@@ -60,6 +66,7 @@ class Device:
         """Erase the screen."""
         self._check()
         self._pending = []
+        self.segments = 0
         self._erase()
         self._dirty = True
 
@@ -80,6 +87,7 @@ class Device:
         keep, a, b = clip_box(segs[:, :2], segs[:, 2:], _LO, _HI)
         if len(a):
             self._pending.append((np.hstack([a, b]), colors[keep]))
+            self.segments += len(a)
             self._dirty = True
 
     def flush(self):
@@ -90,6 +98,10 @@ class Device:
             colors = np.concatenate([p[1] for p in self._pending])
             self._pending = []
             self._draw(batch, colors)
+        if not self.keeps_screen:
+            self.segments = 0
+        if self.output_budget is not None:
+            self.output_budget.spend(self.frame_bytes())
         self._emit()
         self.frames += 1
         self._dirty = False
@@ -106,6 +118,9 @@ class Device:
             self._finish()
 
     # hooks --------------------------------------------------------------
+
+    def frame_bytes(self):
+        return 0
 
     def _erase(self):
         pass

@@ -93,6 +93,7 @@ class RegisDevice(Device):
     ``compact=False``: the plain encoding (for comparisons)."""
 
     kind = "regis"
+    keeps_screen = True
 
     def __init__(self, write, finish=None, flush=None, mono=False, compact=True):
         super().__init__()
@@ -102,6 +103,8 @@ class RegisDevice(Device):
         self.mono = bool(mono)
         self.compact = bool(compact)
         self._groups = {}       # writing register -> [(m, 4) int arrays], first use order
+        self._next = None       # the next frame's text, once frame_bytes made it
+        self._setup_bytes = len(SETUP)   # written already, not yet charged
         self._send(SETUP)
 
     def _send(self, text):
@@ -129,8 +132,14 @@ class RegisDevice(Device):
         groups = [(i, np.concatenate(parts)) for i, parts in self._groups.items()]
         return ENTER + ERASE + frame_body(groups, self.compact) + LEAVE
 
+    def frame_bytes(self):
+        self._next = self.frame_text()     # kept for the _emit that follows
+        return len(self._next) + self._setup_bytes
+
     def _emit(self):
-        self._send(self.frame_text())
+        self._setup_bytes = 0             # the setup is charged with the first frame
+        text, self._next = self._next, None
+        self._send(text if text is not None else self.frame_text())
 
     def _finish(self):
         if self._finish_cb is not None:

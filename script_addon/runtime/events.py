@@ -12,19 +12,23 @@ from __future__ import annotations
 
 import itertools
 
+from ..memory import INSTANCE_BYTES
+
 _serial = itertools.count(1)
 
 
 class ScriptDef:
     """A compiled script: its activation function, constructor and memory layout."""
 
-    __slots__ = ("name", "act", "new", "layout")
+    __slots__ = ("name", "act", "new", "layout", "memory", "size")
 
-    def __init__(self, name, act, new, layout):
+    def __init__(self, name, act, new, layout, memory=None):
         self.name = name
         self.act = act
         self.new = new
         self.layout = layout
+        self.memory = memory        # the session's memory Budget (or None)
+        self.size = INSTANCE_BYTES + 16 * len(layout.names)   # an instance, for it
 
     def __repr__(self):
         return f"<script {self.name}>"
@@ -55,11 +59,16 @@ class Instance:
     def kill(self):
         """Stop this instance and all its descendants."""
         stack = [self]
+        freed = 0
         while stack:
             inst = stack.pop()
             if not inst.dead:
                 inst.dead = True
+                freed += inst.script.size
                 stack.extend(inst.children)
+        memory = self.script.memory
+        if memory is not None:
+            memory.stopped(freed)
 
     def is_within(self, other):
         """True if this instance is ``other`` or one of its descendants."""
@@ -75,17 +84,32 @@ class Instance:
         return f"<event {self.script.name}#{self.serial} {state}>"
 
     def __deepcopy__(self, memo):
-        new = Instance.__new__(Instance)
-        memo[id(self)] = new
+        """Copy the whole tree this instance is in, without recursion (a tree
+        of any depth): every instance first, then their memories, whose event
+        variables then find the copies in ``memo``."""
         import copy
-        new.script = self.script
-        new.act = self.act
-        new.m = copy.deepcopy(self.m, memo)
-        new.children = copy.deepcopy(self.children, memo)
-        new.parent = copy.deepcopy(self.parent, memo)
-        new.dead = self.dead
-        new.serial = self.serial
-        return new
+        # the way up to the root (or to an instance already copied): a stopped
+        # instance pruned from its parent's children is reached only this way
+        stack = [self]
+        while stack[-1].parent is not None and id(stack[-1].parent) not in memo:
+            stack.append(stack[-1].parent)
+        todo = []
+        while stack:
+            inst = stack.pop()
+            if id(inst) in memo:
+                continue
+            new = Instance.__new__(Instance)
+            memo[id(inst)] = new
+            new.script, new.act = inst.script, inst.act
+            new.dead, new.serial = inst.dead, inst.serial
+            todo.append((inst, new))
+            stack.extend(inst.children)
+        for inst, new in todo:
+            new.parent = None if inst.parent is None else memo[id(inst.parent)]
+            new.children = [memo[id(c)] for c in inst.children]
+        for inst, new in todo:
+            new.m = copy.deepcopy(inst.m, memo)
+        return memo[id(self)]
 
 
 def activate(inst):
@@ -95,7 +119,10 @@ def activate(inst):
         _children(inst)
 
 
-def _children(inst):
+DEEP = 100      # tree levels activated by recursion; deeper ones by _children_deep
+
+
+def _children(inst, depth=0):
     ch = inst.children
     i = 0
     dead = 0
@@ -104,7 +131,10 @@ def _children(inst):
         if not c.dead:
             c.act(c)
             if c.children and not c.dead:
-                _children(c)
+                if depth < DEEP:
+                    _children(c, depth + 1)
+                else:
+                    _children_deep(c)
         if c.dead:
             dead += 1
         if inst.dead:
@@ -114,8 +144,51 @@ def _children(inst):
         inst.children = [c for c in ch if not c.dead]
 
 
+def _children_deep(top):
+    """:func:`_children` with an explicit stack: trees of any depth. A frame is
+    ``[instance, its children list, index, dead count]``."""
+    stack = [[top, top.children, 0, 0]]
+    while stack:
+        fr = stack[-1]
+        inst, ch = fr[0], fr[1]
+        if fr[2] >= len(ch):
+            stack.pop()
+            if fr[3]:
+                inst.children = [c for c in ch if not c.dead]
+            _child_done(stack)
+            continue
+        c = ch[fr[2]]
+        if not c.dead:
+            c.act(c)
+            if c.children and not c.dead:
+                stack.append([c, c.children, 0, 0])
+                continue
+        _child_done(stack)
+
+
+def _child_done(stack):
+    """The child at the top frame's index has run: count it, go on or return."""
+    while stack:
+        fr = stack[-1]
+        if fr[1][fr[2]].dead:
+            fr[3] += 1
+        if fr[0].dead:           # the parent was stopped: it returns at once
+            stack.pop()
+            continue
+        fr[2] += 1
+        return
+
+
+def held_bytes(root):
+    """The memory budget's estimate of the live instances under ``root``."""
+    return sum(inst.script.size for inst, _ in walk(root))
+
+
 def start(parent, script, *args):
     """``start script(args)`` executed by ``parent``: a new child instance."""
+    memory = script.memory
+    if memory is not None:
+        memory.start(script.size, script.name)
     inst = Instance(script, script.new(*args), parent)
     if parent is not None:
         parent.children.append(inst)

@@ -17,14 +17,16 @@ import copy
 import gc
 import math
 import os
-import signal
 import sys
 import types
 from pathlib import Path
 
+import numpy as _np
+
 from .. import builtins as _builtins_pkg  # noqa: F401  (registers the built-ins)
 from ..builtins.registry import BUILTINS
-from ..errors import ScriptError, ScriptRuntimeError, ScriptTimeout, line_of
+from ..errors import (ScriptError, ScriptRuntimeError, ScriptTimeout,
+                      line_of)
 from ..lang import names
 from ..lang.compiler import Compiler, stack_depth
 from ..lang.parser import parse
@@ -32,8 +34,12 @@ from ..lang.symbols import CONSTANTS, Symbols
 from ..devices import output_root
 from . import data, events
 from .fileaccess import FileAccess
+from ..memory import DEFAULT_MEMORY, DEFAULT_OUTPUT, NODE_BYTES, Budget, OutputBudget, \
+    array_bytes, track_bytes
+from .signals import Signals
 from .timeline import TopLevel
 from .userlib import USER_BUILTINS, load_user_builtins
+from . import watchdog as _watchdog
 from .watchdog import Watchdog
 
 DEFAULT_BUDGET = 10.0        # seconds per top-level statement or activation cycle
@@ -86,8 +92,12 @@ def _pow(a, b):
     return math.pow(a, b)
 
 
-class Runtime:
-    """One Script session."""
+def _stop(ev, running):
+    return events.stop(_event(ev), running)
+
+
+class Runtime(Signals):
+    """One Script session (its SIGINT/SIGTERM handling: :class:`.signals.Signals`)."""
 
     def __init__(self, out=None, options=None, trusted=True, budget=DEFAULT_BUDGET,
                  recursion_limit=DEFAULT_RECURSION, stdin=None, err=None):
@@ -101,8 +111,10 @@ class Runtime:
         self.capture_sh = out is not None
         self.interrupted = False
         self._interrupts = 0
+        self._in_play = False
         self._warned = set()
         self._builtin_files = set()   # real paths of loaded user built-in modules
+        self.skipped_builtins = []    # user built-in modules not loaded: untrusted
         self.symbols = Symbols()
         self.builtins = BUILTINS.copy()
         self.compiler = Compiler(self.symbols, self.builtins)
@@ -110,8 +122,11 @@ class Runtime:
         self.descriptions = {}       # (filename, line, col) -> "sqrt()"
         self.subscripts = {}         # (filename, line, col) -> an array index's names
         self.watchdog = Watchdog()
+        self.memory = Budget(self.options.get("memory", DEFAULT_MEMORY))
+        self.output_budget = OutputBudget(self.options.get("output_limit", DEFAULT_OUTPUT))
         self.tops = []               # Blender: top levels bound to the timeline
         self.suspend_plays = False   # Blender: a play suspends the top level
+        self._statement_left = None  # the terminal: a statement's time left at its play
         self.frames_played = 0
         self.current_dir = None
         self._world = None
@@ -136,7 +151,7 @@ class Runtime:
         G = self.G
         G.update(_S_num=_num, _S_str=_str, _S_event=_event, _S_track=_track,
                  _S_fmod=_fmod, _S_pow=_pow, _S_arm=self._arm,
-                 _S_start=events.start, _S_stop=events.stop, _S_play=self._play,
+                 _S_start=events.start, _S_stop=_stop, _S_play=self._play,
                  _S_kill=events.Instance.kill)
         G.update(data.HELPERS)
 
@@ -153,6 +168,8 @@ class Runtime:
     def load_builtins_file(self, path):
         """Load a user Python module of extra built-ins (trusted sessions only)."""
         if not self.trusted:
+            if str(path) not in self.skipped_builtins:
+                self.skipped_builtins.append(str(path))
             self.warn_once(("builtins", str(path)),
                            f"not loading Python built-ins from {path}: program is untrusted")
             return []
@@ -190,7 +207,15 @@ class Runtime:
             self.warn(text)
 
     def read_number(self):
-        """Next number from standard input, scanf style; 0 at end of input."""
+        """Next number from standard input, scanf style; 0 at end of input.
+        Time spent waiting for input does not count against the time budget."""
+        left = self.watchdog.pause()
+        try:
+            return self._read_number()
+        finally:
+            self.watchdog.resume(left)
+
+    def _read_number(self):
         stream = self._stdin if self._stdin is not None else sys.stdin
         while True:
             while self._pending_input:
@@ -286,6 +311,8 @@ class Runtime:
         for name, t in unit.new_globals.items():
             key = "v_" + name
             if key not in G:
+                if data.is_array(t):     # counted before it is made
+                    self._hold_array(unit, key, name, t)
                 G[key] = data.initial_value(t, name, self.new_track)
         for (line, col), desc in unit.descriptions.items():
             self.descriptions[(unit.filename, line, col)] = desc
@@ -295,8 +322,19 @@ class Runtime:
         for layout in unit.scripts:
             G["s_" + layout.name] = events.ScriptDef(
                 layout.name, G.pop("_S_act_" + layout.name), G.pop("_S_new_" + layout.name),
-                layout)
+                layout, self.memory)
         self._unit = G.pop("_S_unit")
+
+    def _hold_array(self, unit, key, name, t):
+        try:
+            self.memory.hold(key, array_bytes(t.dims), f"array '{name}'")
+        except ScriptError as e:
+            for n in unit.new_globals:   # the unit did not run: its globals are not declared
+                if names.var(n) not in self.G:
+                    self.symbols.globals.pop(n, None)
+            line, col = unit.declared.get(name, (1, 1))
+            src = line_of(self.sources.get(unit.filename, ""), line)
+            raise e.located(unit.filename, line, col, src) from None
 
     def _exec_unit(self):
         """Run the installed unit's top level (SPEC §6): in the terminal each
@@ -309,8 +347,11 @@ class Runtime:
             if self.call_guarded(top.resume) is not None:
                 self.tops.append(top)
             return top
-        while self.call_guarded(top.resume) is not None:
-            self.call_guarded(self.run_play, top.root)
+        try:
+            while self.call_guarded(top.resume) is not None:
+                self.call_guarded(self.run_play, top.root)
+        finally:
+            self._statement_left = None
         return top
 
     @property
@@ -325,9 +366,15 @@ class Runtime:
         depth = stack_depth()
         # the limit is relative to where Script code starts, so it holds as set
         sys.setrecursionlimit(depth + self.recursion_limit + 200)
+        # huge but finite values (a viewpoint at 1e308) overflow in numpy's
+        # geometry: the drawing degenerates, no warning text reaches the user.
+        # Set here and reset after the guard is disarmed: no code of ours runs
+        # armed outside Script code, so a timeout always has a Script position
+        numpy_errors = _np.seterr(all="ignore")
         try:
             return fn(*args)
         except ScriptTimeout as e:
+            self.watchdog.disarm()       # first: the guard raises again until disarmed
             raise self._translate(e) from None
         except ScriptError as e:
             raise self._locate(e, e) from None
@@ -338,8 +385,16 @@ class Runtime:
         finally:
             self.watchdog.disarm()
             sys.setrecursionlimit(old_limit)
+            _np.seterr(**numpy_errors)
 
     def _arm(self):
+        left = self._statement_left
+        if left is not None:             # the terminal, resuming after a play:
+            self._statement_left = None  # the statement's clock goes on
+            if left <= 0.001:            # its deadline passed (outside the windows
+                raise ScriptTimeout("time budget exceeded")   # the alarm can hit)
+            self.watchdog.resume(left)
+            return
         self.watchdog.arm(self.budget)
 
     # --------------------------------------------------------------- play
@@ -348,15 +403,20 @@ class Runtime:
         at block ``pc`` once its tree has stopped."""
         root = events.start(None, script, *args)
         top.pc = pc
+        if not self.suspend_plays:
+            # the terminal: the statement's clock stops while its play runs
+            # (the cycles have budgets of their own) and goes on with the time
+            # it had left when the top level resumes (see _arm)
+            self._statement_left = self.watchdog.pause()   # None: no guard (--budget 0)
         return root
 
     def run_play(self, root, frames=None):
         """Run cycles of ``root`` until it stops, is interrupted or hits the limit."""
         limit = frames if frames is not None else self.options.get("frames")
-        self.interrupted = False
-        self._interrupts = 0
+        self.interrupted = False         # intr() is 0 again; a pending signal stays
         restore = self._install_signals()
         count = 0
+        self._in_play = True
         try:
             while not root.dead:
                 if limit is not None and count >= limit:
@@ -370,43 +430,12 @@ class Runtime:
                 hook = self.options.get("after_cycle")
                 if hook:
                     hook(self, root, count)
-        except KeyboardInterrupt:
-            # the second SIGINT ends the play (even inside a long cycle); as
-            # for any end of a play, the interpreter then reads on (SPEC §6)
-            if self._interrupts < 2:
-                raise
         finally:
+            self._in_play = False
             restore()
+            if not root.dead:           # a tree cut short by --frames holds nothing now
+                self.memory.stopped(events.held_bytes(root))
         return count
-
-    def _install_signals(self):
-        import threading
-        if threading.current_thread() is not threading.main_thread() or \
-                self.options.get("no_signals"):
-            return lambda: None
-
-        def handler(signum, frame):
-            self._interrupts += 1
-            self.interrupted = True
-            if self._interrupts >= 2 and signum == signal.SIGINT:
-                raise KeyboardInterrupt
-
-        old = {}
-        for sig in (signal.SIGINT, signal.SIGTERM):
-            try:
-                old[sig] = signal.signal(sig, handler)
-            except (ValueError, OSError):
-                pass
-
-        def restore():
-            for sig, h in old.items():
-                signal.signal(sig, h)
-        return restore
-
-    def interrupt(self):
-        """Blender's Stop button / an external request: intr() becomes true."""
-        self._interrupts += 1
-        self.interrupted = True
 
     # ------------------------------------------------------------ errors
     def _script_frames(self, tb):
@@ -446,6 +475,13 @@ class Runtime:
         return err
 
     def _translate(self, e):
+        try:
+            return self._translate_located(e)
+        except MemoryError:             # no memory left even for the message
+            err = ScriptRuntimeError("out of memory")
+            return err
+
+    def _translate_located(self, e):
         frames = self._script_frames(e.__traceback__)
         desc = ""
         index = None
@@ -478,11 +514,14 @@ class Runtime:
         elif isinstance(e, TypeError):
             msg = f"wrong type of argument{where}"
         elif isinstance(e, MemoryError):
-            msg = "out of memory"
+            msg = "out of memory (lower what the program keeps, or set --memory lower " \
+                  "so that it stops first)"
         else:
             msg = f"internal error{where}: {type(e).__name__}: {e}"
         err = ScriptRuntimeError(msg)
         err.__cause__ = e
+        if not frames and self.sources:   # stopped between activations (Blender's
+            err.file = next(reversed(self.sources))   # cycle loop): the program's file
         return self._locate(err, e)
 
     # ------------------------------------------------------------ state
@@ -516,8 +555,24 @@ class Runtime:
         self.G.update(user)
         self.tops = tops
         self.view = view
+        self._recount_memory(self.roots)
         if world is not None:
             self._world.restore(world)
+
+    def _recount_memory(self, roots):
+        """After a restore: what the tracks, objects and events hold now."""
+        memory = self.memory
+        memory.set_events(sum(events.held_bytes(r) for r in roots))
+        for key, value in self.G.items():
+            if not key.startswith("v_"):
+                continue
+            if hasattr(value, "marks") and hasattr(value, "nvalues"):
+                memory.set(id(value), track_bytes(value))
+            elif value.__class__ is dict:          # a track array
+                for t in data.tracks_in(value):
+                    memory.set(id(t), track_bytes(t))
+        if self._world is not None:
+            memory.set("objects", len(self._world) * NODE_BYTES)
 
     @staticmethod
     def _prime(user, roots, memo):
@@ -535,5 +590,8 @@ class Runtime:
             d.close()
         self.display = None
 
+
+_watchdog.protect(Runtime.call_guarded)
+_watchdog.protect(Runtime._translate, Runtime._locate, reporting=True)
 
 __all__ = ["Runtime", "CONSTANTS"]

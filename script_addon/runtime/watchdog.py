@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import ctypes
 import signal
+import sys
 import threading
 import time
 
@@ -30,6 +31,7 @@ _set_async_exc = ctypes.PYFUNCTYPE(ctypes.c_int, ctypes.c_ulong, ctypes.py_objec
 _clear_async_exc = ctypes.PYFUNCTYPE(ctypes.c_int, ctypes.c_ulong, ctypes.c_void_p)(
     ("PyThreadState_SetAsyncExc", ctypes.pythonapi))
 POLL = 0.02
+REFIRE = 0.1     # a timeout swallowed on its way (a gc callback) is raised again
 HAS_TIMER = hasattr(signal, "setitimer") and hasattr(signal, "SIGALRM")
 
 
@@ -44,23 +46,93 @@ class _Alarm:
     armed = None           # the Watchdog whose timer is running
     previous = None        # the handler that was installed before ours
     installed = False
+    hook = None            # sys.unraisablehook before ours
 
     @classmethod
     def install(cls):
         if not cls.installed:
             cls.previous = signal.signal(signal.SIGALRM, cls.handler)
             cls.installed = True
+            if cls.hook is None:
+                cls.hook = sys.unraisablehook
+                sys.unraisablehook = _quiet_unraisable
+
+    @classmethod
+    def uninstall(cls):
+        """Give SIGALRM back to the handler that was there before ours."""
+        if not cls.installed:
+            return
+        cls.armed = None
+        try:
+            signal.setitimer(signal.ITIMER_REAL, 0)
+            if signal.getsignal(signal.SIGALRM) == cls.handler:
+                prev = cls.previous
+                signal.signal(signal.SIGALRM, prev if prev is not None else signal.SIG_DFL)
+        except (ValueError, OSError):   # not the main thread: nothing to restore
+            return
+        cls.installed = False
+        cls.previous = None
+        if cls.hook is not None and sys.unraisablehook is _quiet_unraisable:
+            sys.unraisablehook = cls.hook
+        cls.hook = None
 
     @classmethod
     def handler(cls, signum, frame):
         wd = cls.armed
         if wd is not None and wd.active and time.monotonic() >= wd.deadline - 0.001:
-            wd.active = False
-            cls.armed = None
+            if _in_guard(frame):
+                # the guard itself is running (disarming, or reporting an error
+                # that already stops the program): not here, a moment later
+                signal.setitimer(signal.ITIMER_REAL, REFIRE)
+                return
+            # stay armed: if the exception is lost on its way (raised inside a
+            # gc callback or a __del__, where Python drops it), it comes again
+            # until the guard's caller has caught it and disarmed
+            signal.setitimer(signal.ITIMER_REAL, REFIRE)
             raise _Timeout()
         prev = cls.previous
         if callable(prev):
             prev(signum, frame)
+
+
+#: code objects in which a timeout must never be raised (the guard's own code)
+GUARD_CODE = set()
+#: code objects that, anywhere on the stack, mean an error is being reported
+REPORTING_CODE = set()
+
+
+def protect(*functions, reporting=False):
+    """Register the guard's own functions (see :data:`GUARD_CODE`)."""
+    target = REPORTING_CODE if reporting else GUARD_CODE
+    for fn in functions:
+        target.add(getattr(fn, "__func__", fn).__code__)
+
+
+def _in_guard(frame):
+    if frame is None:
+        return False
+    if frame.f_code in GUARD_CODE:
+        return True
+    if REPORTING_CODE:
+        f = frame
+        while f is not None:
+            if f.f_code in REPORTING_CODE:
+                return True
+            f = f.f_back
+    return False
+
+
+def _quiet_unraisable(unraisable):
+    """A timeout dropped by Python (in a gc callback) is raised again: say nothing."""
+    if isinstance(unraisable.exc_value, _Timeout):
+        return
+    hook = _Alarm.hook or sys.__unraisablehook__
+    hook(unraisable)
+
+
+def restore_signal():
+    """Unregister: SIGALRM's disposition is the one found before the guard."""
+    _Alarm.uninstall()
 
 
 def _main_thread():
@@ -111,6 +183,20 @@ class Watchdog:
                 self._thread.start()
             self._wake.set()
 
+    def pause(self):
+        """Stop the clock (time spent waiting, not running Script code);
+        returns what :meth:`resume` needs: the time left, or None if unarmed."""
+        if not self.active:
+            return None
+        left = self.deadline - time.monotonic()
+        self.disarm()
+        return left
+
+    def resume(self, left):
+        """Restart the clock paused by :meth:`pause` with the time that was left."""
+        if left is not None:
+            self.arm(max(left, 0.001))
+
     def disarm(self):
         if self._timer:
             self.active = False
@@ -133,13 +219,18 @@ class Watchdog:
             while self.active and not self._timer:
                 time.sleep(POLL)
                 with self._lock:
-                    if (self.active and not self._timer and not self.fired
-                            and time.monotonic() > self.deadline):
+                    now = time.monotonic()
+                    if (self.active and not self._timer and now > self.deadline):
+                        # sent again every REFIRE seconds until disarmed: one
+                        # raised where Python drops exceptions is not the end
                         self.fired = True
-                        self.active = False
+                        self.deadline = now + REFIRE
                         _set_async_exc(self._tid, _Timeout)
 
     def consume(self):
         """Called after a timeout was caught: the pending flag is spent."""
         with self._lock:
             self.fired = False
+
+
+protect(Watchdog.arm, Watchdog.disarm, Watchdog.pause, Watchdog.resume, Watchdog.consume)
