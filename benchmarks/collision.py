@@ -21,7 +21,7 @@ sys.path.insert(0, ROOT)
 from timing import best  # noqa: E402  (benchmarks/timing.py)
 from script_addon.formats.shp import parse_shp  # noqa: E402
 from script_addon.scene import local_matrix  # noqa: E402
-from script_addon.scene.meshcollision import build_mesh, sphere_mesh_contact  # noqa: E402
+from script_addon.scene.meshcollision import build_mesh, sphere_mesh_contact, sweep_box  # noqa: E402,E501
 
 RINGS, SEGMENTS = 25, 40          # 1,000 quads
 
@@ -111,8 +111,9 @@ def main():
     m = local_matrix((1.0, 2.0, -1.0), (0.3, 0.2, 0.1), (4.0, 3.0, 2.0))
     p0, p1, r = (-10.0, 1.5, -0.5), (10.0, 2.5, -1.5), 0.4
     repeat = 5
-    mesh_time = best(lambda: sphere_mesh_contact(build_mesh([(shape, m)]), p0, p1, r),
-                     repeat)
+    # as objcollision does it: the mesh near the sweep's box, then the exact test
+    mesh_time = best(lambda: sphere_mesh_contact(build_mesh([(shape, m)], sweep_box(p0, p1, r)),
+                                                 p0, p1, r, near=True), repeat)
     verts = [tuple(float(x) for x in v) for v in (np.asarray(shape.vertices) @ m[:3, :3].T + m[:3, 3])]
     loop_time = best(lambda: loop_contact(verts, shape.polygons, p0, p1, r), repeat)
     f_np = sphere_mesh_contact(build_mesh([(shape, m)]), p0, p1, r).fraction

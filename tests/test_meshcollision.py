@@ -8,6 +8,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from script_addon.builtins import BUILTINS
 from script_addon.builtins.collision import HUGE
@@ -227,3 +229,19 @@ def test_sscollision_from_script_and_errors():
     rt = interp.Runtime(out=lambda s: None, options={})
     with pytest.raises(ScriptError, match="no objcollision has hit"):
         BUILTINS.get("colpoint").fn(rt)
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.lists(st.floats(-6, 6), min_size=6, max_size=6), st.floats(0, 1.5))
+def test_the_broad_phase_changes_no_contact(coords, r):
+    """objcollision builds the mesh near the sweep's box only: the same contact
+    as the whole mesh (with and without the in-test broad phase)."""
+    from script_addon.scene.meshcollision import build_mesh, object_primitives, sweep_box
+    w = cube_world()
+    p0, p1 = tuple(coords[:3]), tuple(coords[3:])
+    parts = [(n.shape, m) for n, m in object_primitives(w, "cube")]
+    whole = sphere_mesh_contact(build_mesh(parts), p0, p1, r)
+    near = sphere_mesh_contact(build_mesh(parts, sweep_box(p0, p1, r)), p0, p1, r, near=True)
+    assert (whole is None) == (near is None)
+    if whole is not None:
+        assert near == whole

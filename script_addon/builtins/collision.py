@@ -13,7 +13,8 @@ import sys
 
 from ..errors import ScriptRuntimeError
 from ..scene.collision import sphere_plane_contact
-from ..scene.meshcollision import object_mesh, sphere_mesh_contact, sphere_sphere_contact
+from ..scene.meshcollision import (object_mesh, sphere_mesh_contact, sphere_sphere_contact,
+                                   sweep_box)
 from .registry import builtin
 
 HUGE = sys.float_info.max
@@ -68,9 +69,9 @@ def points(who, args, layout):
          "touches a face, edge or corner of a polygon of obj, or HUGE.", GROUP, reserved=False)
 def objcollision(rt, name, *args):
     p0, p1, r = points("objcollision", args, "ppr")
-    mesh = object_mesh(rt.world, name)
+    mesh = object_mesh(rt.world, name, sweep_box(p0, p1, r))
     try:
-        hit = sphere_mesh_contact(mesh, p0, p1, r)
+        hit = sphere_mesh_contact(mesh, p0, p1, r, near=True)
     except ValueError as exc:
         raise ScriptRuntimeError(f"objcollision: {exc}") from None
     if hit is None:

@@ -91,15 +91,38 @@ def object_primitives(world, name):
             stack.extend((c, m) for c in reversed(node.children))
 
 
-def build_mesh(parts) -> Mesh:
-    """A :class:`Mesh` from ``(shape, world_matrix)`` pairs."""
+def sweep_box(p0, p1, r):
+    """``(lo, hi)``: the box of a sphere of radius ``r`` moving from ``p0`` to ``p1``."""
+    p0, p1 = np.asarray(p0, dtype=float), np.asarray(p1, dtype=float)
+    return np.minimum(p0, p1) - r, np.maximum(p0, p1) + r
+
+
+_LOW_BITS = np.array([1, 2, 4], dtype=np.uint8)
+_HIGH_BITS = np.array([8, 16, 32], dtype=np.uint8)
+
+
+def _outcodes(v, lo, hi):
+    """Per vertex, one bit per side of the box it lies beyond (0: inside)."""
+    return ((v < lo) * _LOW_BITS).sum(axis=1, dtype=np.uint8) | \
+        ((v > hi) * _HIGH_BITS).sum(axis=1, dtype=np.uint8)
+
+
+def build_mesh(parts, box=None) -> Mesh:
+    """A :class:`Mesh` from ``(shape, world_matrix)`` pairs. With ``box``
+    (:func:`sweep_box`), only the features whose bounding boxes meet it (all
+    of its vertices beyond no one side of it: their outcodes share no bit)."""
     tris, edges, verts = [], [], []
     for shape, m in parts:
         tri, edge = _topology(shape)
         v = transform_points(m, np.asarray(shape.vertices, dtype=float))
+        if box is not None:
+            c = _outcodes(v, *box)
+            tri = tri[(c[tri[:, 0]] & c[tri[:, 1]] & c[tri[:, 2]]) == 0]
+            edge = edge[(c[edge[:, 0]] & c[edge[:, 1]]) == 0]
+            v_near = v[c == 0]
         tris.append(v[tri])
         edges.append(v[edge])
-        verts.append(v)
+        verts.append(v if box is None else v_near)
     if not verts:
         empty = np.zeros((0, 3))
         return Mesh(np.zeros((0, 3, 3)), empty, np.zeros((0, 2, 3)), empty)
@@ -118,9 +141,10 @@ def build_mesh(parts) -> Mesh:
     return Mesh(tris, n, np.concatenate(edges), np.concatenate(verts))
 
 
-def object_mesh(world, name) -> Mesh:
-    """The world-space :class:`Mesh` of every primitive of object ``name``."""
-    return build_mesh((node.shape, m) for node, m in object_primitives(world, name))
+def object_mesh(world, name, box=None) -> Mesh:
+    """The world-space :class:`Mesh` of every primitive of object ``name``
+    (near ``box`` only, when given: see :func:`build_mesh`)."""
+    return build_mesh(((node.shape, m) for node, m in object_primitives(world, name)), box)
 
 
 def _first_root(a, b, c):
@@ -228,8 +252,9 @@ def _near(mesh: Mesh, p0, p1, r) -> Mesh:
                 mesh.verts[keep_v])
 
 
-def sphere_mesh_contact(mesh: Mesh, p0, p1, r):
+def sphere_mesh_contact(mesh: Mesh, p0, p1, r, near=False):
     """The first :class:`Contact` of the moving sphere with ``mesh``, or None.
+    ``near``: the mesh was built for this sweep's box (no broad phase again).
     Raises ValueError for a negative radius or a non-finite input."""
     if not all(math.isfinite(v) for v in (*p0, *p1, r)):
         raise ValueError("arguments must be finite numbers")
@@ -237,7 +262,8 @@ def sphere_mesh_contact(mesh: Mesh, p0, p1, r):
         raise ValueError(f"radius {r!r} is negative")
     p0 = np.asarray(p0, dtype=float)
     d = np.asarray(p1, dtype=float) - p0
-    mesh = _near(mesh, p0, p0 + d, r)
+    if not near:
+        mesh = _near(mesh, p0, p0 + d, r)
     best = (_INF, 3, -1)
     tf = side = None
     if len(mesh.tris):
