@@ -19,6 +19,7 @@ the thread that runs Script code:
 from __future__ import annotations
 
 import ctypes
+import gc
 import signal
 import sys
 import threading
@@ -32,6 +33,7 @@ _clear_async_exc = ctypes.PYFUNCTYPE(ctypes.c_int, ctypes.c_ulong, ctypes.c_void
     ("PyThreadState_SetAsyncExc", ctypes.pythonapi))
 POLL = 0.02
 REFIRE = 0.1     # a timeout swallowed on its way (a gc callback) is raised again
+GC_REFIRE = 0.001  # an alarm that lands inside a gc callback tries again this soon
 HAS_TIMER = hasattr(signal, "setitimer") and hasattr(signal, "SIGALRM")
 
 
@@ -85,9 +87,15 @@ class _Alarm:
                 # that already stops the program): not here, a moment later
                 signal.setitimer(signal.ITIMER_REAL, REFIRE)
                 return
+            if _in_gc_callback(frame):
+                # Python would drop it here: try again very soon, until the
+                # alarm lands outside the callback (a program whose gc
+                # callbacks take most of its time is still stopped at once)
+                signal.setitimer(signal.ITIMER_REAL, GC_REFIRE)
+                return
             # stay armed: if the exception is lost on its way (raised inside a
-            # gc callback or a __del__, where Python drops it), it comes again
-            # until the guard's caller has caught it and disarmed
+            # __del__ or a callback we cannot see, where Python drops it), it
+            # comes again until the guard's caller has caught it and disarmed
             signal.setitimer(signal.ITIMER_REAL, REFIRE)
             raise _Timeout()
         prev = cls.previous
@@ -106,6 +114,18 @@ def protect(*functions, reporting=False):
     target = REPORTING_CODE if reporting else GUARD_CODE
     for fn in functions:
         target.add(getattr(fn, "__func__", fn).__code__)
+
+
+def _in_gc_callback(frame):
+    """Is a gc callback (where a raised exception is dropped) on the stack?"""
+    codes = {getattr(cb, "__code__", None) for cb in gc.callbacks}
+    codes.discard(None)
+    f = frame
+    while codes and f is not None:
+        if f.f_code in codes:
+            return True
+        f = f.f_back
+    return False
 
 
 def _in_guard(frame):
