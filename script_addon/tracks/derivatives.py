@@ -33,29 +33,38 @@ def _piece(keys, t):
     return min(bisect_right(keys, t) - 1, n - 2)
 
 
-def dspline_value(track, t) -> float:
-    """d/dt of ``spline(track, t)``."""
+def _spline_segment(track, t):
+    """``(u, h, b, c, d)`` of the spline segment holding ``t`` (u in [0, 1]),
+    or None outside the key range."""
     curve = spline_curve(track)
-    if t != t:
-        return t
     i = _piece(curve.keys, t)
     if i is None:
+        return None
+    k, h, _a, b, c, d = curve.segments[i]
+    return (t - k) / h, h, b, c, d
+
+
+def dspline_value(track, t) -> float:
+    """d/dt of ``spline(track, t)``."""
+    if t != t:
+        spline_curve(track)          # an empty track is still an error
+        return t
+    seg = _spline_segment(track, t)
+    if seg is None:
         return 0.0
-    k, h, a, b, c, d = curve.segments[i]
-    u = (t - k) / h
+    u, h, b, c, d = seg
     return (b + u * (2.0 * c + 3.0 * d * u)) / h
 
 
 def ddspline_value(track, t) -> float:
     """d2/dt2 of ``spline(track, t)``."""
-    curve = spline_curve(track)
     if t != t:
+        spline_curve(track)
         return t
-    i = _piece(curve.keys, t)
-    if i is None:
+    seg = _spline_segment(track, t)
+    if seg is None:
         return 0.0
-    k, h, a, b, c, d = curve.segments[i]
-    u = (t - k) / h
+    u, h, _b, c, d = seg
     return (2.0 * c + 6.0 * d * u) / (h * h)
 
 
