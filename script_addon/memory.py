@@ -1,7 +1,7 @@
 """Memory and disk budgets: accounting where a program allocates.
 
 A Script program can only grow memory through a few things: the marks of its
-tracks, the instances of its event trees, the nodes of its object world, the
+tracks, the instances of its event trees and the messages waiting for them, the nodes of its object world, the
 lines on its display's screen and the output it keeps (Blender's log). Each
 of those places tells the session's :class:`Budget` how many bytes it holds
 (``hold(key, nbytes, what)``, an estimate per item, not a measurement), and
@@ -29,6 +29,7 @@ DEFAULT_OUTPUT = GiB        # what its display writes to disk
 
 MARK_BYTES = 96             # one track mark, plus 8 per value
 INSTANCE_BYTES = 256        # one script instance, plus 16 per memory slot
+MESSAGE_BYTES = 128         # one waiting message, plus 8 per value and 1 per tag character
 NODE_BYTES = 1024           # one object node (matrices, names, events)
 SEGMENT_BYTES = 64          # one line on the display's screen
 ELEMENT_BYTES = 80          # one element of an array (a dict entry and its value)
@@ -95,8 +96,16 @@ class Budget:
         self.used += nbytes
         self.events += nbytes
 
+    def message(self, nbytes, what):
+        """A message of ``nbytes`` waits for its receiver (counted with the
+        instances: it dies with its receiver, or is freed when received)."""
+        if self.limit and self.used + nbytes > self.limit:
+            raise self.error(what)
+        self.used += nbytes
+        self.events += nbytes
+
     def stopped(self, nbytes):
-        """Instances of ``nbytes`` in all were stopped."""
+        """Instances (or messages) of ``nbytes`` in all were stopped (received)."""
         self.used -= nbytes
         self.events -= nbytes
 

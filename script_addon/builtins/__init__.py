@@ -10,7 +10,7 @@ import importlib
 
 from .registry import BUILTINS, Builtin, builtin  # noqa: F401
 
-GROUPS = ("io", "mathlib", "vectors", "strings", "events", "tracks", "collision",
+GROUPS = ("io", "mathlib", "vectors", "strings", "events", "messages", "tracks", "collision",
           "objects", "viewing", "display", "ui", "areas")
 
 for _g in GROUPS:

@@ -24,6 +24,7 @@ TITLES = {
     "arrays": "Arrays",
     "strings": "Strings",
     "events": "Events",
+    "messages": "Messages",
     "tracks": "Tracks and interpolation",
     "collision": "Collision",
     "objects": "Objects",

@@ -332,7 +332,10 @@ class Compiler(DataCompiler):
             targets=[ast.Tuple(elts=[_name(s, ast.Store()) for s in slots], ctx=ast.Store())],
             value=ast.Attribute(value=_name("_I"), attr="m", ctx=ast.Load()))
         pack_elts = [_name(s) for s in slots]
-        pack_elts[t_index] = ast.BinOp(left=_name("v_t"), op=ast.Add(), right=_const(1.0))
+        # t advances by the instance's effective rate (SPEC §15, events.Instance.eff)
+        pack_elts[t_index] = ast.BinOp(left=_name("v_t"), op=ast.Add(),
+                                       right=ast.Attribute(value=_name("_I"), attr="eff",
+                                                           ctx=ast.Load()))
         pack = ast.Assign(targets=[ast.Attribute(value=_name("_I"), attr="m", ctx=ast.Store())],
                           value=ast.List(elts=pack_elts, ctx=ast.Load()))
         body = [_loc(unpack, p)] + act_body + [_loc(pack, p)]

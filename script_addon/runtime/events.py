@@ -6,6 +6,14 @@ order of the script's :class:`~script_addon.lang.compiler.ScriptLayout`).
 One cycle of an instance runs its body, then activates its children in the
 order they were started, depth first. A stopped instance and all its
 descendants are marked dead and never run again.
+
+Each instance also carries its place in time (SPEC §15, runtime/clock.py):
+its own ``rate`` and its cached effective rate ``eff`` (its rate times its
+parent's effective rate; the compiled activation advances ``t`` by it), and
+its messages (SPEC §16): ``inbox``, the messages sent to it that it has not
+received yet, ordered by delivery cycle then by sending, and ``msg``, its
+current message. All of them are copied with the tree, so every snapshot
+holds them.
 """
 
 from __future__ import annotations
@@ -37,7 +45,8 @@ class ScriptDef:
 class Instance:
     """One event: an instance of a script in the event tree."""
 
-    __slots__ = ("script", "act", "m", "children", "parent", "dead", "serial")
+    __slots__ = ("script", "act", "m", "children", "parent", "dead", "serial",
+                 "rate", "eff", "inbox", "msg")
 
     def __init__(self, script, memory, parent=None):
         self.script = script
@@ -47,6 +56,10 @@ class Instance:
         self.parent = parent
         self.dead = False
         self.serial = next(_serial)
+        self.rate = 1.0
+        self.eff = 1.0 if parent is None else parent.eff
+        self.inbox = None           # messages waiting (a list once one is sent)
+        self.msg = None             # the current message (clock.Message)
 
     @property
     def t(self):
@@ -65,6 +78,9 @@ class Instance:
             if not inst.dead:
                 inst.dead = True
                 freed += inst.script.size
+                if inst.inbox:       # its messages die with it (SPEC §16)
+                    freed += sum(msg.size for msg in inst.inbox)
+                    inst.inbox = None
                 stack.extend(inst.children)
         memory = self.script.memory
         if memory is not None:
@@ -102,6 +118,7 @@ class Instance:
             memo[id(inst)] = new
             new.script, new.act = inst.script, inst.act
             new.dead, new.serial = inst.dead, inst.serial
+            new.rate, new.eff = inst.rate, inst.eff
             todo.append((inst, new))
             stack.extend(inst.children)
         for inst, new in todo:
@@ -109,6 +126,8 @@ class Instance:
             new.children = [memo[id(c)] for c in inst.children]
         for inst, new in todo:
             new.m = copy.deepcopy(inst.m, memo)
+            new.inbox = copy.deepcopy(inst.inbox, memo) if inst.inbox else None
+            new.msg = copy.deepcopy(inst.msg, memo) if inst.msg is not None else None
         return memo[id(self)]
 
 
@@ -180,8 +199,10 @@ def _child_done(stack):
 
 
 def held_bytes(root):
-    """The memory budget's estimate of the live instances under ``root``."""
-    return sum(inst.script.size for inst, _ in walk(root))
+    """The memory budget's estimate of the live instances under ``root`` and
+    of the messages waiting for them."""
+    return sum(inst.script.size + (sum(m.size for m in inst.inbox) if inst.inbox else 0)
+               for inst, _ in walk(root))
 
 
 def start(parent, script, *args):

@@ -37,6 +37,7 @@ from .fileaccess import FileAccess
 from ..memory import DEFAULT_MEMORY, DEFAULT_OUTPUT, NODE_BYTES, Budget, OutputBudget, \
     array_bytes, track_bytes
 from .signals import Signals
+from .clock import Clock
 from .timeline import TopLevel
 from .userlib import USER_BUILTINS, load_user_builtins
 from . import watchdog as _watchdog
@@ -88,10 +89,6 @@ def _fmod(a, b):
     return math.fmod(a, b)
 
 
-def _pow(a, b):
-    return math.pow(a, b)
-
-
 def _stop(ev, running):
     return events.stop(_event(ev), running)
 
@@ -128,6 +125,7 @@ class Runtime(Signals):
         self.suspend_plays = False   # Blender: a play suspends the top level
         self._statement_left = None  # the terminal: a statement's time left at its play
         self.frames_played = 0
+        self.clock = Clock()         # frame(), the program rate (SPEC §15)
         self.current_dir = None
         self._world = None
         self.view = None
@@ -150,7 +148,7 @@ class Runtime(Signals):
     def _bind_helpers(self):
         G = self.G
         G.update(_S_num=_num, _S_str=_str, _S_event=_event, _S_track=_track,
-                 _S_fmod=_fmod, _S_pow=_pow, _S_arm=self._arm,
+                 _S_fmod=_fmod, _S_pow=math.pow, _S_arm=self._arm,
                  _S_start=events.start, _S_stop=_stop, _S_play=self._play,
                  _S_kill=events.Instance.kill)
         G.update(data.HELPERS)
@@ -402,6 +400,7 @@ class Runtime(Signals):
         """``play`` (compiled top level): the new root; the top level resumes
         at block ``pc`` once its tree has stopped."""
         root = events.start(None, script, *args)
+        root.eff = self.clock.rate       # the program rate multiplies every root's
         top.pc = pc
         if not self.suspend_plays:
             # the terminal: the statement's clock stops while its play runs
@@ -427,6 +426,7 @@ class Runtime(Signals):
                 events.activate(root)
                 count += 1
                 self.frames_played += 1
+                self.clock.frame += 1
                 hook = self.options.get("after_cycle")
                 if hook:
                     hook(self, root, count)
@@ -527,17 +527,18 @@ class Runtime(Signals):
     # ------------------------------------------------------------ state
     def snapshot(self):
         """A deep copy of the program state: globals, the top levels bound to
-        the timeline (where each stands, its play's event tree), the world."""
+        the timeline (where each stands, its play's event tree, with the
+        instances' rates and messages), the clock, the world."""
         user = {k: v for k, v in self.G.items() if k.startswith("v_")}
         memo = {}
         self._prime(user, self.roots, memo)
-        state = copy.deepcopy((user, self.tops, self.view), memo)
+        state = copy.deepcopy((user, self.tops, self.view, self.clock), memo)
         world = self._world.snapshot() if self._world is not None and \
             hasattr(self._world, "snapshot") else None
         return state, world
 
     def restore(self, snap):
-        (user, tops, view), world = snap
+        (user, tops, view, clock), world = snap
         # tracks keep their identity (a Blender track is its F-curves): the live
         # track takes the snapshot's marks, and references to it stay references
         memo = {}
@@ -551,7 +552,7 @@ class Runtime(Signals):
                         live.assign(value)
                     memo[id(value)] = live
         self._prime(user, [top.root for top in tops if top.root is not None], memo)
-        user, tops, view = copy.deepcopy((user, tops, view), memo)
+        user, tops, view, self.clock = copy.deepcopy((user, tops, view, clock), memo)
         self.G.update(user)
         self.tops = tops
         self.view = view
