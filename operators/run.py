@@ -7,10 +7,13 @@
                           Blender's own Run Script still runs Python texts
 ``script_anim.rewind``    go to the scene's first frame
 ``script_anim.stop``      the Stop button: ``interrupt()`` becomes 1
+``script_anim.program_rate``  the program rate (forward, stop, reverse, slow
+                          motion): multiplies every root's rate from the next
+                          frame on (``bridge/program_rate.py``)
 ``script_anim.reset``     remove what the program created, unbind it
 ``script_anim.log_to_text``  copy the program's whole output log into a Text
 
-Run, Rewind, Stop and Reset are undo steps (bridge/handlers.py keeps the
+Run, Rewind, Stop, Program Rate and Reset are undo steps (bridge/handlers.py keeps the
 sessions in step with the scene after an undo).
 
 On a Script error the text cursor goes to the error's line and column, the
@@ -23,9 +26,10 @@ reported through ``operators/reporting.py``.
 from __future__ import annotations
 
 import bpy
-from bpy.props import StringProperty
+from bpy.props import FloatProperty, StringProperty
 from bpy.types import Operator
 
+from ..script_addon.bridge import program_rate as _program_rate
 from ..script_addon.bridge import session as S
 from ..script_addon.bridge.i18n import rpt
 from ..script_addon.bridge import ui_state
@@ -147,6 +151,35 @@ class SCRIPT_ANIM_OT_stop(Operator):
         return {"FINISHED"}
 
 
+class SCRIPT_ANIM_OT_program_rate(Operator):
+    """Set the program rate (forward 1, stop 0, reverse -1, slow motion 0.5): it
+multiplies the rate of every root from the next frame on; part of the program's
+state, not Blender's playback speed"""
+
+    bl_idname = "script_anim.program_rate"
+    bl_label = "Program Rate"
+    bl_options = {"REGISTER", "UNDO"}
+
+    text: StringProperty(name="Text", options={"SKIP_SAVE"})
+    rate: FloatProperty(name="Rate", default=1.0, soft_min=-4.0, soft_max=4.0,
+                        options={"SKIP_SAVE"})
+
+    def execute(self, context):
+        sess = session_of(context, self.text)
+        sessions = [sess] if sess is not None else S.sessions_of(context.scene)
+        sessions = [s for s in sessions if s.rt is not None]
+        if not sessions:
+            self.report({"WARNING"}, rpt("No Script program is running"))
+            return {"CANCELLED"}
+        for s in sessions:
+            ok, _ = attempt(self, _program_rate.set_rate, s, self.rate,
+                            user_errors=(ValueError,))
+            if not ok:
+                return {"CANCELLED"}
+        ui_state.tag_redraw()
+        return {"FINISHED"}
+
+
 class SCRIPT_ANIM_OT_reset(Operator):
     """Remove the objects the program created, give back the scene's own, unbind it"""
 
@@ -221,6 +254,7 @@ def _text_menu(self, context):
 
 
 classes = (SCRIPT_ANIM_OT_run_text, SCRIPT_ANIM_OT_rewind, SCRIPT_ANIM_OT_stop,
+           SCRIPT_ANIM_OT_program_rate,
            SCRIPT_ANIM_OT_reset, SCRIPT_ANIM_OT_log_to_text, SCRIPT_ANIM_OT_run_script_text)
 _KEYMAPS = []
 

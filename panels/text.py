@@ -3,8 +3,10 @@
 ``TEXT_PT_script_run``     Run, Play/Pause, Rewind, Stop, Bake, Reset; the
                            display device and output path of the scene; the
                            status, the error and the last lines of the log
-``TEXT_PT_script_events``  the live event tree (script, ``t``, children
-                           indented, stopped ones marked) and the globals,
+``TEXT_PT_script_events``  the program rate control (forward, stop, reverse,
+                           slow motion: ``script_anim.program_rate``), the live
+                           event tree (script, ``t``, rate, messages waiting,
+                           children indented, stopped ones marked) and the globals,
                            redrawn as the timeline moves (a ``frame_change_post``
                            handler of ``bridge/ui_state.py`` tags the editors)
 
@@ -17,6 +19,7 @@ from __future__ import annotations
 import bpy
 from bpy.types import Panel
 
+from ..script_addon.bridge import program_rate as _program_rate
 from ..script_addon.bridge import session as S
 from ..script_addon.bridge import ui_state
 from ..script_addon.bridge.i18n import iface as _t
@@ -110,8 +113,12 @@ def event_lines(sess):
     if sess is None:
         return []
     rows = []
-    for depth, name, t, stopped in sess.event_rows():
-        rows.append((depth, f"{name}  stopped" if stopped else f"{name}  t={t:g}"))
+    for depth, name, t, stopped, rate, eff, waiting in sess.event_rows():
+        if stopped:
+            rows.append((depth, f"{name}  stopped"))
+            continue
+        speed = f"rate={rate:g}" if eff == rate else f"rate={rate:g} (x{eff:g})"
+        rows.append((depth, f"{name}  t={t:g}  {speed}  msgs={waiting}"))
     return rows
 
 
@@ -221,6 +228,20 @@ class TEXT_PT_script_run(_ScriptTab, Panel):
             _lines_box(layout, tail)
 
 
+def rate_line(sess):
+    """The program rate as the panel shows it (the rate of the next frame)."""
+    return f"Program rate: {_program_rate.current(sess):g}"
+
+
+def _rate_row(layout, sess):
+    layout.label(text=rate_line(sess))
+    row = layout.row(align=True)
+    for label, rate, icon in _program_rate.PRESETS:
+        op = row.operator("script_anim.program_rate", text=_t(label), icon=icon)
+        op.text = sess.text_name or sess.key
+        op.rate = rate
+
+
 class TEXT_PT_script_events(_ScriptTab, Panel):
     bl_label = "Events"
     bl_order = 2
@@ -230,6 +251,8 @@ class TEXT_PT_script_events(_ScriptTab, Panel):
         layout = self.layout
         sess = session_of_text(getattr(context.space_data, "text", None))
         rows = event_lines(sess)
+        if sess is not None and sess.rt is not None:
+            _rate_row(layout, sess)
         col = layout.column(align=True)
         if not rows:
             col.label(text="No events")

@@ -254,20 +254,20 @@ script parent()
 play parent();
 """)
     sess = S.run_text(text, scene)
-    assert panels.event_lines(sess) == [(0, "parent  t=1"), (1, "child  t=1")]
+    assert panels.event_lines(sess) == [(0, "parent  t=1  rate=1  msgs=0"), (1, "child  t=1  rate=1  msgs=0")]
     assert "g = 10" in panels.global_lines(sess)
     scene.frame_set(2)
-    assert panels.event_lines(sess) == [(0, "parent  t=2"), (1, "child  t=2")]
+    assert panels.event_lines(sess) == [(0, "parent  t=2  rate=1  msgs=0"), (1, "child  t=2  rate=1  msgs=0")]
     assert panels.global_lines(sess) == ['g = 20', 'kid = event child t=2', 'label = "at"']
     scene.frame_set(4)
-    assert panels.event_lines(sess) == [(0, "parent  t=4")]
+    assert panels.event_lines(sess) == [(0, "parent  t=4  rate=1  msgs=0")]
     assert "kid = event child stopped" in panels.global_lines(sess)
     scene.frame_set(1)                     # back: the state of frame 1 again
-    assert panels.event_lines(sess) == [(0, "parent  t=1"), (1, "child  t=1")]
+    assert panels.event_lines(sess) == [(0, "parent  t=1  rate=1  msgs=0"), (1, "child  t=1  rate=1  msgs=0")]
     with bpy.context.temp_override(**text_editor(text)):
         layout = draw(panels.TEXT_PT_script_events, bpy.context)
     labels = layout.texts()
-    assert "parent  t=1" in labels and "child  t=1" in labels and "g = 10" in labels
+    assert "parent  t=1  rate=1  msgs=0" in labels and "child  t=1  rate=1  msgs=0" in labels and "g = 10" in labels
     assert ("separator", 2.0) in layout.log     # the child is indented
 
 

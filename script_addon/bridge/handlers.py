@@ -53,8 +53,8 @@ import bpy
 from bpy.app.handlers import persistent
 
 from ..runtime.fileaccess import inside
-from . import (add_handler, fcurve_tracks as FT, remove_handler, session as S, ui_state,
-               ui_waits)
+from . import (add_handler, fcurve_tracks as FT, program_rate, remove_handler, session as S,
+               ui_state, ui_waits)
 
 
 # --------------------------------------------------------------------------
@@ -149,6 +149,7 @@ def reconcile_bindings():
             S.SESSIONS.pop(key, None)
     for key, sess in list(S.SESSIONS.items()):
         _reconcile_stop(sess)
+        _reconcile_rate(sess)
     try:                      # the user ran it from the UI: the UI's trust
         trusted = bool(ui_state.preferences().trusted)
     except Exception:  # noqa: BLE001 - settings not registered: trusted, as the UI
@@ -173,6 +174,16 @@ def _reconcile_stop(sess):
         sess.rt.interrupt()
         sess.stop_cycle = int(stopped)
         sess.invalidate(sess.stop_cycle)
+
+
+def _reconcile_rate(sess):
+    """The program rate history as the binding says (an undone or redone
+    Program Rate press, bridge/program_rate.py)."""
+    scene = sess.scene
+    data = scene.get(S.PROP_SESSIONS) if scene is not None else None
+    if sess.rt is None or not data or sess.key not in data:
+        return
+    program_rate.reconcile(sess, data[sess.key])
 
 
 def _refresh_objects():

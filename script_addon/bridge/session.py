@@ -43,6 +43,7 @@ from ..runtime import timeline as _timeline
 from ..runtime.interp import Runtime
 from . import camera as _camera
 from . import fcurve_tracks as _fcurve_tracks
+from . import program_rate as _program_rate
 from .mirror import BlenderWorld, Mirror
 
 CHECKPOINT_EVERY = 20          # cycles between checkpoints
@@ -119,6 +120,7 @@ class Session:
         self.length = None            # cycles of the whole program, once it ended
         self.waiting = None           # the WaitForInput the program holds at, or None
         self.stop_cycle = None        # the cycle of the Stop request (kept in the binding)
+        self.rate_history = [(0, 1.0)]   # program rate changes (bridge/program_rate.py)
 
     # -------------------------------------------------------------- setup
     @property
@@ -206,6 +208,8 @@ class Session:
         self.checkpoints.clear()
         self._keys = []
         self._needs_full = False
+        saved = scene.get(PROP_SESSIONS) if self._frame0 is not None else None
+        _program_rate.start(self, saved.get(self.key) if saved else None)
         try:
             self._load_user_builtins()
             self.rt.run_source(self.source, self.filename)
@@ -315,7 +319,9 @@ class Session:
                 def before(top, replayed=replayed):
                     self._muted = replayed and id(top) not in fresh
             arm(budget)
+            _program_rate.apply(self)
             _timeline.cycle(list(rt.tops), activate, before)
+            rt.clock.frame += 1           # frame() (SPEC §15): cycles run
             if _timeline.finished(rt.tops):
                 # this step ran the statements after the last play (SPEC §6)
                 self.length = self.done
@@ -400,14 +406,16 @@ class Session:
         self.rt = None
 
     def event_rows(self):
-        """(depth, script name, t, stopped) of every instance, for the panel."""
+        """(depth, script name, t, stopped, rate, effective rate, messages
+        waiting) of every instance, for the panel."""
         from ..runtime.events import walk
         rows = []
         for root in self.roots:
             for inst, depth in walk(root):
-                rows.append((depth, inst.script.name, inst.t, inst.dead))
+                rows.append((depth, inst.script.name, inst.t, inst.dead, inst.rate,
+                             inst.eff, len(inst.inbox or ())))
             if root.dead:
-                rows.append((0, root.script.name, root.t, True))
+                rows.append((0, root.script.name, root.t, True, root.rate, root.eff, 0))
         return rows
 
     # --------------------------------------------------------- persistence
@@ -424,6 +432,7 @@ class Session:
                                                                           or ()))}
         if self.stop_cycle is not None:
             data[self.key]["stopped"] = self.stop_cycle
+        _program_rate.save(self, data[self.key])
         scene[PROP_SESSIONS] = data
 
     def _forget_binding(self):
