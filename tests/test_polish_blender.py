@@ -49,6 +49,7 @@ def program(addon, tmp_path):
 
 
 @pytest.mark.parametrize("op", ["run_text", "run_script_text", "rewind", "stop", "reset",
+                                "program_rate",
                                 "control_press", "controls_reset", "selection_pick",
                                 "overlay_click", "export_regis", "export_vs100", "bake"])
 def test_the_commands_are_undo_steps(addon, op):
