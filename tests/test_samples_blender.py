@@ -55,7 +55,7 @@ pytestmark = pytest.mark.bpy
 SAMPLES = ROOT / "samples"
 NAMES = ["ex1_bounce_rotate.s", "ex2_roll.s", "ex3_arm.s", "ex4_cycle.s", "flock.s",
          "ex5_keyframe.s", "ex6_bounce.s", "ex7_arm.s", "dm.s", "ik_reach.s", "balls.s",
-         "interface.s"]
+         "interface.s", "time_modifier.s", "ball_paddle.s"]
 
 #: A bound on the reference play, so that a broken sample fails instead of hanging.
 MAX_FRAMES = 3000
