@@ -1,5 +1,6 @@
-/* ball_paddle.s - two actors that coordinate by messages (thesis chapter
- * 4.2, SPEC section 16: "a send/receive convention with time stamps").
+/* ball_paddle.s - two actors that coordinate by messages (thesis sections
+ * 2.2.1 and 4.2, SPEC section 16: "a send/receive convention with time
+ * stamps").
  *
  * A ball hops around the room of the demo; a paddle on the floor catches
  * it. Neither reads the other's variables: at every take-off the ball

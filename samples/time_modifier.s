@@ -1,8 +1,10 @@
-/* time_modifier.s - a time modifier (thesis chapter 4.2, SPEC section 15):
+/* time_modifier.s - a time modifier (thesis sections 2.2.1 and 4.2, SPEC
+ * section 15):
  * a parent that eases its children in and out.
  *
- * "Time modifiers would be intermediate elements between event levels that
- * alter the incoming time rates for the downstream levels." The script
+ * Time modifiers "would be intermediate elements between event levels that
+ * would alter the incoming time rates for the downstream levels" (thesis
+ * section 2.2.1). The script
  * `modifier` is such an element: every frame it sets its own rate from a
  * spline track, `speed`, with setrate(self(), ...). Its rate multiplies the
  * rates of its children, so the two balls it starts, each of which only
