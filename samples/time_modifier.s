@@ -1,6 +1,5 @@
-/* time_modifier.s - a time modifier (thesis sections 2.2.1 and 4.2, SPEC
- * section 15):
- * a parent that eases its children in and out.
+/* time_modifier.s - a time modifier: a parent that eases its children in
+ * and out (thesis sections 2.2.1 and 4.2; SPEC section 15).
  *
  * Time modifiers "would be intermediate elements between event levels that
  * would alter the incoming time rates for the downstream levels" (thesis

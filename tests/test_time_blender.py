@@ -225,3 +225,24 @@ def test_a_bad_rate_is_reported_not_raised(addon):
     assert sess.rate_history == [(0, 1.0)]
     scene.frame_set(scene.frame_current)
     assert sess.error is None
+
+
+def test_a_resumed_binding_keeps_the_program_rate_history(addon):
+    from script_addon.bridge import handlers
+
+    scene = bpy.context.scene
+    scene.frame_start = scene.frame_current = 1
+    sess = run_program(RATED, name="resumed.s")
+    scene.frame_set(3)
+    PR.set_rate(sess, 0.5)
+    scene.frame_set(8)
+    before = tree_state(sess.rt, sess.rt.roots)
+    S.clear()                                  # as on file load: the bindings stay
+    (again,) = handlers.resume_bindings(trusted=True)
+    assert again is not sess and again.rate_history == [(0, 1.0), (3, 0.5)]
+    bpy.context.scene.frame_set(8)
+    assert tree_state(again.rt, again.rt.roots) == before
+    # running the program again (not resuming) starts at rate 1
+    fresh = run_program(RATED, name="resumed.s")
+    assert fresh.rate_history == [(0, 1.0)] and PR.KEY not in dict(
+        bpy.context.scene[S.PROP_SESSIONS]["resumed.s"])
