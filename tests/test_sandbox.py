@@ -73,11 +73,20 @@ def test_python_callables_are_not_reachable(name):
 
 
 @pytest.mark.parametrize("name", ["__builtins__", "__class__", "__import__", "_S_num", "v_x",
-                                  "b_print", "G", "rt", "self"])
+                                  "b_print", "G", "rt", "cls"])
 def test_python_names_are_not_readable(name):
     with pytest.raises(ScriptSyntaxError) as exc:
         run(f"function f() {{ return {name}; }}")
     assert exc.value.message == f"undeclared identifier '{name}'"
+
+
+def test_self_is_the_script_builtin_not_pythons():
+    # SPEC §15: self() is the running instance (an unset event outside a script)
+    with pytest.raises(ScriptSyntaxError) as exc:
+        run("function f() { return self; }")
+    assert exc.value.message == "'self' is a built-in function; call it with ()"
+    out, _ = run('print("%g\\n", stopped(self()));')
+    assert out == "1\n"
 
 
 def _codes(code):
@@ -128,8 +137,9 @@ def test_generated_code_only_uses_mangled_names():
     allowed = re.compile(r"^(v_|f_|b_|s_|_S_)\w+$|^_I$")
     bad = sorted({n for n in _names(unit.code) if not allowed.match(n)})
     assert bad == []
-    # the only attribute ever touched is an instance's private memory
-    assert _attributes(unit.code) == {"m"}
+    # the only attributes ever touched are an instance's private memory and
+    # its effective rate (what t advances by, SPEC §15)
+    assert _attributes(unit.code) == {"m", "eff"}
     rt._install(unit)
     rt._exec_unit()
     assert rt.G["__builtins__"] == {}
