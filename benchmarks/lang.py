@@ -9,7 +9,9 @@ runaway guard on) and in hand-written Python, and their ratio:
     plays after it (the top level lowered to a resumable state machine,
     SPEC §6; target <= 1.5x against the same loop over Python module globals)
   * recursive fib(25) (target <= 1.5x)
-  * 10,000 concurrent script instances for 100 cycles (target <= 2x)
+  * 10,000 concurrent script instances for 100 cycles, against hand-written
+    Python objects with the same per-instance t bookkeeping and body
+    (target <= 1.3x, issue 19)
   * vector arithmetic in a loop of 10^5 iterations, against the same in Python
     with tuples written out per component (target <= 1.5x)
   * array element reads and writes in a loop of 10^5 iterations, against the
@@ -253,7 +255,7 @@ def main():
     t_s = best(events_script, 3)
     t_p = best(events_py, 3)
     assert events_py() == 1e6
-    rows.append(("10,000 instances x 100 cycles", t_s, t_p, 2.0))
+    rows.append(("10,000 instances x 100 cycles", t_s, t_p, 1.3))
 
     vr = Runtime(out=lambda s: None)
     vr.run_source(VECTOR_S + ARRAY_S, "data.s")

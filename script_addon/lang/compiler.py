@@ -12,7 +12,8 @@ Generated shapes:
 * a function ``f`` becomes ``def f_f(v_x, ...)`` with Python locals;
 * a script ``s`` becomes ``_S_act_s(_I)``, one activation: it unpacks the
   instance's private memory (parameters, locals, ``t``, one flag per ``on``)
-  into Python locals, runs the body and packs it back with ``t + 1``; and
+  into Python locals, runs the body and stores back, in place, the slots it
+  assigns and ``t + 1``; and
   ``_S_new_s(args)`` which builds the memory of a new instance;
 * the unit's top-level statements become ``_S_unit(_S_K, _S_pc)``, arming
   the runaway guard before each statement; a top level with ``play`` in it
@@ -28,6 +29,7 @@ from dataclasses import dataclass, field
 
 from ..errors import ScriptSyntaxError
 from . import nodes as N
+from .activation import activation_frame
 from .data import CHECKERS, DataCompiler
 from .symbols import CONSTANTS, ProcSym, Symbols, value_type
 from .toplevel import Lowering
@@ -328,14 +330,8 @@ class Compiler(DataCompiler):
         slots = ["v_" + n for n in pnames + lnames + ["t"]] + \
                 [f"_S_on{i}" for i in range(scope.on_count)]
         t_index = len(pnames) + len(lnames)
-        unpack = ast.Assign(
-            targets=[ast.Tuple(elts=[_name(s, ast.Store()) for s in slots], ctx=ast.Store())],
-            value=ast.Attribute(value=_name("_I"), attr="m", ctx=ast.Load()))
-        pack_elts = [_name(s) for s in slots]
-        pack_elts[t_index] = ast.BinOp(left=_name("v_t"), op=ast.Add(), right=_const(1.0))
-        pack = ast.Assign(targets=[ast.Attribute(value=_name("_I"), attr="m", ctx=ast.Store())],
-                          value=ast.List(elts=pack_elts, ctx=ast.Load()))
-        body = [_loc(unpack, p)] + act_body + [_loc(pack, p)]
+        unpack, pack = activation_frame(slots, t_index, act_body)
+        body = [_loc(s, p) for s in unpack] + act_body + [_loc(s, p) for s in pack]
         if scope.assigned_globals:
             body.insert(0, ast.Global(names=sorted(scope.assigned_globals)))
         act = ast.FunctionDef(

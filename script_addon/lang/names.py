@@ -15,7 +15,8 @@ apart and away from Python's own names:
                level), ``_S_onN`` (an ``on`` flag), ``_S_cN`` (a temporary
                of a long chain), ``_S_tN`` (an operand of vector arithmetic
                or an array store, evaluated once)
-``_I``         the running instance, inside an activation
+``_I``         the running instance, inside an activation (``_S_m``: its
+               memory list, unpacked into locals and stored back in place)
 =============  ==========================================================
 
 Owns these spellings and nothing else: pure string functions, no import of

@@ -123,11 +123,15 @@ DEEP = 100      # tree levels activated by recursion; deeper ones by _children_d
 
 
 def _children(inst, depth=0):
+    """The children of ``inst``, in order; the hot loop of a big tree.
+
+    A list iterator sees what is appended while it runs, so the children
+    started in this cycle run in it too. ``inst`` can only be stopped while
+    child ``c`` runs if ``c`` is stopped with it (stopping an event stops its
+    descendants), so ``inst.dead`` is looked at only when ``c`` is dead."""
     ch = inst.children
-    i = 0
     dead = 0
-    while i < len(ch):          # children started in this cycle run in it too
-        c = ch[i]
+    for c in ch:
         if not c.dead:
             c.act(c)
             if c.children and not c.dead:
@@ -135,11 +139,11 @@ def _children(inst, depth=0):
                     _children(c, depth + 1)
                 else:
                     _children_deep(c)
-        if c.dead:
-            dead += 1
-        if inst.dead:
-            return
-        i += 1
+            if not c.dead:
+                continue
+            if inst.dead:
+                return
+        dead += 1
     if dead:
         inst.children = [c for c in ch if not c.dead]
 
