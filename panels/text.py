@@ -230,7 +230,7 @@ class TEXT_PT_script_run(_ScriptTab, Panel):
 
 def rate_line(sess):
     """The program rate as the panel shows it (the rate of the next frame)."""
-    return f"Program rate: {_program_rate.current(sess):g}"
+    return _t("Program rate: %s") % f"{_program_rate.current(sess):g}"
 
 
 def _rate_row(layout, sess):
