@@ -7,7 +7,12 @@
     own evaluation of the frame). Target: at most 1.5x the handler's time.
 (b) Baking 200 objects x 500 frames with ``bridge.bake`` against a naive
     loop (``frame_set`` then ``keyframe_insert`` of location and rotation for
-    every object at every frame). Target: at least 20x faster.
+    every object at every frame). The scripts' own run (the 500 cycles, which
+    both sides run: the bake times its ``seek(sync=False)`` calls) is printed
+    apart; target: the rest at least 50x faster than the naive loop's rest.
+    The bake's rest is broken down (recording the world per frame, writing
+    the F-curves, the final ``frame_set``), the naive one into its
+    ``frame_set`` calls (besides the scripts) and its ``keyframe_insert``.
 (c) The cost of a backward seek of 10 and of 400 frames (checkpoints every
     20 cycles: a backward seek restores the nearest checkpoint and runs
     forward from it), in time and in cycles run.
@@ -30,6 +35,7 @@ import bpy  # noqa: E402
 from timing import best as _best  # noqa: E402  (benchmarks/timing.py)
 from script_addon import bridge  # noqa: E402
 from script_addon.bridge import bake as B  # noqa: E402
+from script_addon.bridge import compat  # noqa: E402
 from script_addon.bridge import session as S  # noqa: E402
 
 DATA = os.path.join(ROOT, "samples", "data")
@@ -56,7 +62,11 @@ script drive(string name; real k;)
     setobj(name, "rz", t * 0.02 + k);
 }
 """)
-    lines += [f'play drive("c{i}", {i});' for i in range(n)]
+    # one root that starts them all in its first cycle: a top-level ``play``
+    # waits for its tree to stop, so n plays in a row would run one at a time
+    lines.append("script all()\n{\n    on (t == 0) {")
+    lines += [f'        start drive("c{i}", {i});' for i in range(n)]
+    lines.append("    }\n}\nplay all();")
     return "\n".join(lines)
 
 
@@ -121,19 +131,26 @@ def bench_bake():
     result = B.bake_session(sess)
     ours = time.perf_counter() - t0
     keyed = sum(len(p) for p in result.keyed.values())
+    curves = sum(len(compat.all_fcurves(o.animation_data.action))
+                 for o in result.objects.values()
+                 if o.animation_data is not None and o.animation_data.action is not None)
 
     scene = fresh()
     scene.frame_start, scene.frame_end = 1, BAKE_FRAMES
     sess = run_program(scene, BAKE_OBJECTS, "naive.s")
     objects = list(sess.mirror.objects.values())
-    t0 = time.perf_counter()
+    clock = time.perf_counter
+    t_set = 0.0
+    t0 = clock()
     for f in range(1, BAKE_FRAMES + 1):
+        t1 = clock()
         scene.frame_set(f)
+        t_set += clock() - t1
         for obj in objects:
             obj.keyframe_insert("location", frame=f)
             obj.keyframe_insert("rotation_euler", frame=f)
-    naive = time.perf_counter() - t0
-    return ours, naive, keyed
+    naive = clock() - t0
+    return ours, naive, t_set, keyed, curves, result.timings
 
 
 # --------------------------------------------------------------------- (c)
@@ -172,12 +189,21 @@ def main():
         print(f"    ratio               {script / python:8.2f}x   (target <= 1.5x; first "
               f"play {first / python:.2f}x)")
 
-        ours, naive, keyed = bench_bake()
+        ours, naive, t_set, keyed, curves, tm = bench_bake()
+        scripts = tm["scripts"]
+        rest, naive_rest = ours - scripts, naive - scripts
         print(f"(b) bake, {BAKE_OBJECTS} objects x {BAKE_FRAMES} frames "
-              f"({keyed} keyed properties):")
-        print(f"    bridge.bake         {ours:8.2f} s")
-        print(f"    keyframe_insert     {naive:8.2f} s")
-        print(f"    speed-up            {naive / ours:8.1f}x   (target >= 20x)")
+              f"({keyed} keyed properties, {curves} F-curves):")
+        print(f"    the scripts' own run {scripts:7.3f} s   (the {BAKE_FRAMES} cycles; both "
+              f"sides run them)")
+        print(f"    bridge.bake, rest   {rest:8.3f} s   (record {tm['record']:.3f}, write "
+              f"{tm['write']:.3f} of which {tm['fcurves']} F-curves {tm['keys']:.3f}, "
+              f"frame_set {tm['frame_set']:.3f})")
+        print(f"    keyframe_insert, rest {naive_rest:6.2f} s   (frame_set {t_set - scripts:.2f} "
+              f"besides the scripts, keyframe_insert {naive - t_set:.2f})")
+        print(f"    speed-up, rest      {naive_rest / rest:8.1f}x   (target >= 50x)")
+        print(f"    speed-up, in all    {naive / ours:8.1f}x   ({ours:.2f} s against "
+              f"{naive:.2f} s)")
 
         seeks, step = bench_seek()
         print(f"(c) backward seek, 100 objects, checkpoints every {S.CHECKPOINT_EVERY} cycles:")

@@ -6,8 +6,8 @@ travels to a render farm without the add-on:
 
 1. *Evaluate* (:func:`evaluate`). Every frame of the range is reached with
    ``session.seek(frame, sync=False)``, which changes only the pure state,
-   and the pure World is read: each node's local transform, effective
-   visibility, colour and parent, by Script name. Nothing in Blender is
+   and the pure World is recorded (:mod:`.bake_samples`): each node's local
+   transform, effective visibility, colour and parent, by Script name. Nothing in Blender is
    written, so a Script error here leaves the scene exactly as it was: the
    error is raised as :class:`BakeError` and the session is put back at the
    scene's current frame.
@@ -15,8 +15,9 @@ travels to a render farm without the add-on:
    object that existed at some frame of the range gets its Blender object; a
    channel (location, rotation_euler, scale, hide_viewport + hide_render,
    color) is keyed when a script set it (``setobj`` during the range) or its
-   value changes over the range, else its one value is written directly.
-   Keys go through :mod:`.compat` (slotted actions in 4.4+/5.x,
+   value changes over the range, else its one value is written directly;
+   in a keyed channel only the components that change get F-curves (all of
+   them when none changes). Keys go through :mod:`.compat` (slotted actions in 4.4+/5.x,
    ``action.fcurves`` in 4.2), one per frame, with ``keyframe_points.add`` +
    ``foreach_set``: LINEAR interpolation for transforms and colour (motion
    blur sees the motion between frames), CONSTANT for the hide flags. An
@@ -38,7 +39,8 @@ data before the whole range evaluated without a Script error.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import time
+from dataclasses import dataclass, field
 
 import bpy
 import numpy as np
@@ -49,6 +51,7 @@ from ..scene.transforms import local_matrix
 from . import camera as _camera
 from . import compat
 from . import session as S
+from .bake_samples import Recorder, Series
 from .mirror import PROP_ADOPTED, PROP_BAKED
 
 GROUP = "Object Transforms"
@@ -66,51 +69,6 @@ class BakeError(Exception):
         self.error = error
 
 
-class Sample:
-    """What one Script object did: flat per-frame lists for the frames where
-    it existed (``idx``: frame indices, increasing)."""
-
-    __slots__ = ("node", "idx", "loc", "rot", "scale", "vis", "color", "parent")
-
-    def __init__(self, node):
-        self.node = node           # the first Node seen with this name
-        self.idx = []
-        self.loc = []              # x y z per present frame, flattened
-        self.rot = []
-        self.scale = []
-        self.vis = []              # effective visibility per present frame
-        self.color = []
-        self.parent = []           # parent's Script name (or None) per present frame
-
-
-class Series:
-    """A :class:`Sample` as arrays over every frame of the range: absent
-    frames hold the nearest present value; ``present`` says which exist."""
-
-    def __init__(self, s, n):
-        idx = np.asarray(s.idx, dtype=np.intp)
-        m = len(idx)
-        if m == n:
-            sel = None
-        else:
-            sel = np.searchsorted(idx, np.arange(n), side="right") - 1
-            sel[sel < 0] = 0
-        self.present = np.zeros(n, dtype=bool)
-        self.present[idx] = True
-
-        def arr(flat, width=3):
-            a = np.asarray(flat, dtype=np.float64).reshape(m, width)
-            return a if sel is None else a[sel]
-
-        self.loc, self.rot, self.scale = arr(s.loc), arr(s.rot), arr(s.scale)
-        self.color = arr(s.color)
-        vis = np.zeros(n, dtype=bool)
-        vis[idx] = s.vis
-        self.hidden = ~(vis & self.present)
-        self.parents = set(s.parent)
-        self.parent = s.parent if sel is None else [s.parent[j] for j in sel]
-
-
 @dataclass
 class Evaluation:
     """What :func:`evaluate` found over ``frame_start..frame_end``."""
@@ -121,6 +79,7 @@ class Evaluation:
     touched: set                   # (Script name, attribute) set by setobj
     views: list                    # per frame: blender_camera_params or None
     cycles: int = 0                # cycles run to evaluate the range
+    timings: dict = field(default_factory=dict)  # phase -> seconds (see bake_session)
 
 
 @dataclass
@@ -132,32 +91,11 @@ class BakeResult:
     objects: dict                  # Script name -> Blender object
     keyed: dict                    # Script name -> keyed data paths
     cycles: int = 0                # cycles run to evaluate the range
+    timings: dict = field(default_factory=dict)  # phase -> seconds (see bake_session)
 
 
 # --------------------------------------------------------------------------
 # 1. evaluate (pure)
-
-
-def _record(world, samples, i):
-    """Record every node of ``world`` at frame index ``i`` (top down)."""
-    stack = [(root, True) for root in reversed(world.roots())]
-    pop, push = stack.pop, stack.extend
-    while stack:
-        node, parent_visible = pop()
-        s = samples.get(node.name)
-        if s is None:
-            s = samples[node.name] = Sample(node)
-        vis = parent_visible and node.visible
-        s.idx.append(i)
-        s.loc.extend(node.loc)
-        s.rot.extend(node.rot)
-        s.scale.extend(node.scale)
-        s.color.extend(node.color)
-        s.vis.append(vis)
-        p = node.parent
-        s.parent.append(p.name if p is not None else None)
-        if node.children:
-            push((c, vis) for c in reversed(node.children))
 
 
 def evaluate(session, frame_start, frame_end, step=None):
@@ -173,7 +111,9 @@ def evaluate(session, frame_start, frame_end, step=None):
                         + (f": {err.format()}" if err is not None else ""), err)
     world = session.world
     n = frame_end - frame_start + 1
-    samples = {}
+    rec = Recorder(world)
+    clock = time.perf_counter
+    t_start, t_scripts = clock(), 0.0
     saved = (session.paused, session.error, session.error_reported)
     before = session.cycles_run
     touched = world.record(True)
@@ -186,7 +126,10 @@ def evaluate(session, frame_start, frame_end, step=None):
     last_sig, last_params = None, None
     try:
         for i in range(n):
-            if not session.seek(frame_start + i, sync=False):
+            t0 = clock()
+            ok = session.seek(frame_start + i, sync=False)
+            t_scripts += clock() - t0
+            if not ok:
                 failed = session.error
                 break
             if session.waiting is not None:   # a wait nobody answered: no frames past it
@@ -194,7 +137,7 @@ def evaluate(session, frame_start, frame_end, step=None):
                 failed.message = (f"the program waits for '{failed.name}' at frame "
                                   f"{session.frame0 + failed.cycle}: answer it, then bake")
                 break
-            _record(world, samples, i)
+            rec.frame(i)
             if step is not None:
                 step(i + 1)
             view = session.rt.view
@@ -217,31 +160,82 @@ def evaluate(session, frame_start, frame_end, step=None):
             session.seek(scene.frame_current, sync=False)
         msg = failed.format() if isinstance(failed, ScriptError) else str(failed)
         raise BakeError(msg, failed)
-    return Evaluation(frame_start, frame_end, samples, touched, views, cycles)
+    samples = rec.samples()
+    timings = {"scripts": t_scripts, "record": clock() - t_start - t_scripts}
+    return Evaluation(frame_start, frame_end, samples, touched, views, cycles, timings)
 
 
 # --------------------------------------------------------------------------
 # 2. write
 
 
-def _key(id_data, path, index, frames, values, interpolation, group=GROUP):
-    """Replace the keys of ``id_data.path[index]`` with one per frame."""
-    fc = compat.new_fcurve(id_data, path, index=index, group=group)
-    points = fc.keyframe_points
-    points.clear()
-    n = len(frames)
-    points.add(n)
-    co = np.empty(2 * n, dtype=np.float32)
-    co[0::2] = frames
-    co[1::2] = values
-    points.foreach_set("co", co)
-    points.foreach_set("interpolation", [interpolation] * n)
-    fc.update()
-    return fc
-
-
 def _varies(a):
     return bool((a != a[0]).any())
+
+
+class _Keys:
+    """Writes one key per frame of the range into F-curves: the (frame,
+    value) buffer and the interpolation lists are made once per bake."""
+
+    def __init__(self, frames):
+        n = self.n = len(frames)
+        self.co = np.empty(2 * n, dtype=np.float32)
+        self.co[0::2] = frames
+        self.ip = {LINEAR: [LINEAR] * n, CONSTANT: [CONSTANT] * n}
+        self.curves = 0            # F-curves written
+        self.seconds = 0.0         # time spent writing them
+
+    def write(self, fc, values, interpolation):
+        t0 = time.perf_counter()
+        points = fc.keyframe_points
+        if len(points):
+            points.clear()
+        points.add(self.n)
+        co = self.co
+        co[1::2] = values
+        points.foreach_set("co", co)
+        points.foreach_set("interpolation", self.ip[interpolation])
+        fc.update()
+        self.curves += 1
+        self.seconds += time.perf_counter() - t0
+
+
+class _ObjectKeys:
+    """The keys of one ID: its F-curves are made through one
+    :class:`compat.CurveWriter`, created when the first channel is keyed."""
+
+    def __init__(self, id_data, keys):
+        self.id_data = id_data
+        self.keys = keys
+        self.had = _has_action(id_data)
+        self._writer = None
+
+    @property
+    def writer(self):
+        if self._writer is None:
+            self._writer = compat.CurveWriter(self.id_data)
+        return self._writer
+
+    def one(self, path, index, values, interpolation, group=GROUP):
+        self.keys.write(self.writer.curve(path, index, group), values, interpolation)
+
+    def channel(self, path, arr, changes=None, interpolation=LINEAR, group=GROUP):
+        """Key ``path`` from ``arr`` (frames x components; ``changes``: which
+        components change, if known): the value of the first frame is
+        written to the property, and each component that changes over the
+        range gets its F-curve (every component when none changes: a script
+        set the channel); a component that holds one value gets none, and an
+        earlier F-curve of it is removed."""
+        first = arr[0]
+        setattr(self.id_data, path, tuple(first.tolist()))
+        if changes is None:
+            changes = (arr != first).any(axis=0)
+        keyed = set(np.flatnonzero(changes).tolist()) or set(range(arr.shape[1]))
+        for k in range(arr.shape[1]):
+            if k in keyed:
+                self.one(path, k, arr[:, k], interpolation, group)
+            elif self.had:
+                self.writer.drop(path, k)
 
 
 def _mark(id_data, keyed, had_action, key):
@@ -337,9 +331,10 @@ def _world_channels(wm, name, n):
     return loc, rot, scale
 
 
-def write(session, ev):
+def write(session, ev, stats=None):
     """Detach the session and key its objects (see the module docstring).
-    Returns (objects, keyed) by Script name."""
+    Returns (objects, keyed) by Script name; ``stats`` (a dict), if given,
+    gets the number of F-curves written and the seconds spent in them."""
     n = ev.frame_end - ev.frame_start + 1
     frames = np.arange(ev.frame_start, ev.frame_end + 1, dtype=np.float64)
     session.detach()
@@ -351,50 +346,55 @@ def write(session, ev):
     for name, attr in ev.touched:
         touched.setdefault(name, set()).add(attr)
     keyed = {}
+    keys = _Keys(frames)
     for name, s in series.items():
         obj = objects[name]
         set_here = touched.get(name, ())
         paths = keyed[name] = []
-        had = _has_action(obj)
+        ok = _ObjectKeys(obj, keys)
         if obj.rotation_mode != "XYZ":
             obj.rotation_mode = "XYZ"
+        ch = s.changes
         if modes[name] == "world":
             loc, rot, scale = _world_channels(wm, name, n)
-            force = True
+            force, ch = True, (None, None, None)
         else:
             loc, rot, scale = s.loc, s.rot, s.scale
-            force = False
-        for attr, path, arr in (("loc", "location", loc), ("rot", "rotation_euler", rot),
-                                ("scale", "scale", scale)):
-            if force or attr in set_here or _varies(arr):
-                for k in range(3):
-                    _key(obj, path, k, frames, arr[:, k], LINEAR)
+            force, ch = False, (ch[0:3], ch[3:6], ch[6:9])
+        for attr, path, arr, changes in (("loc", "location", loc, ch[0]),
+                                         ("rot", "rotation_euler", rot, ch[1]),
+                                         ("scale", "scale", scale, ch[2])):
+            if force or attr in set_here or changes.any():
+                ok.channel(path, arr, changes)
                 paths.append(path)
             else:
                 setattr(obj, path, tuple(arr[0]))
         if "visible" in set_here or _varies(s.hidden):
             vals = s.hidden.astype(np.float64)
-            _key(obj, "hide_viewport", 0, frames, vals, CONSTANT, group="Visibility")
-            _key(obj, "hide_render", 0, frames, vals, CONSTANT, group="Visibility")
+            ok.one("hide_viewport", 0, vals, CONSTANT, group="Visibility")
+            ok.one("hide_render", 0, vals, CONSTANT, group="Visibility")
             paths += ["hide_viewport", "hide_render"]
         else:
             obj.hide_viewport = obj.hide_render = bool(s.hidden[0])
         if obj.type == "MESH":
             alpha = obj.color[3]
-            if "color" in set_here or _varies(s.color):
-                for k in range(3):
-                    _key(obj, "color", k, frames, s.color[:, k], LINEAR, group="Color")
-                _key(obj, "color", 3, frames, np.full(n, alpha), LINEAR, group="Color")
+            changes = s.changes[9:12]
+            if "color" in set_here or changes.any():
+                rgba = np.empty((n, 4))
+                rgba[:, :3], rgba[:, 3] = s.color, alpha
+                ok.channel("color", rgba, np.append(changes, False), group="Color")
                 paths.append("color")
             else:
                 c = s.color[0]
                 obj.color = (c[0], c[1], c[2], alpha)
-        _mark(obj, paths, had, session.key)
+        _mark(obj, paths, ok.had, session.key)
     if any(v is not None for v in ev.views):
-        cam = _bake_camera(session, ev.views, frames)
+        cam = _bake_camera(session, ev.views, keys)
         if cam is not None:
             objects[cam.name] = cam
             keyed[cam.name] = ["location", "rotation_quaternion"]
+    if stats is not None:
+        stats.update(fcurves=keys.curves, keys=keys.seconds)
     return objects, keyed
 
 
@@ -416,13 +416,13 @@ def _fill(values):
     return out
 
 
-def _bake_camera(session, views, frames):
+def _bake_camera(session, views, keys):
     """Key the Script camera from per-frame ``blender_camera_params``."""
     views = _fill(views)
     cam = _camera.sync_camera(session)
     if cam is None:
         return None
-    had = _has_action(cam)
+    ok = _ObjectKeys(cam, keys)
     cam.rotation_mode = "QUATERNION"
     loc = np.asarray([v["location"] for v in views], dtype=np.float64)
     quats, prev = [], None
@@ -434,21 +434,21 @@ def _bake_camera(session, views, frames):
         prev = q
     quat = np.asarray(quats, dtype=np.float64)
     for k in range(3):
-        _key(cam, "location", k, frames, loc[:, k], LINEAR)
+        ok.one("location", k, loc[:, k], LINEAR)
     for k in range(4):
-        _key(cam, "rotation_quaternion", k, frames, quat[:, k], LINEAR)
-    _mark(cam, True, had, session.key)
+        ok.one("rotation_quaternion", k, quat[:, k], LINEAR)
+    _mark(cam, True, ok.had, session.key)
     data = cam.data
-    had = _has_action(data)
+    ok = _ObjectKeys(data, keys)
     paths = []
     for prop in ("lens", "shift_x", "shift_y", "clip_start", "clip_end"):
         values = np.asarray([v[prop] for v in views], dtype=np.float64)
         if _varies(values):
-            _key(data, prop, 0, frames, values, LINEAR, group="Camera")
+            ok.one(prop, 0, values, LINEAR, group="Camera")
             paths.append(prop)
         else:
             setattr(data, prop, float(values[0]))
-    _mark(data, paths, had, session.key)
+    _mark(data, paths, ok.had, session.key)
     return cam
 
 
@@ -472,9 +472,14 @@ def bake_session(session, frame_start=None, frame_end=None):
     a, b = _range(scene, frame_start, frame_end)
     ev = evaluate(session, a, b)
     current = scene.frame_current
-    objects, keyed = write(session, ev)
+    clock = time.perf_counter
+    t0 = clock()
+    stats = {}
+    objects, keyed = write(session, ev, stats)
+    t1 = clock()
     scene.frame_set(current)
-    return BakeResult(a, b, objects, keyed, ev.cycles)
+    timings = dict(ev.timings, write=t1 - t0, frame_set=clock() - t1, **stats)
+    return BakeResult(a, b, objects, keyed, ev.cycles, timings)
 
 
 def bake_scene(scene, frame_start=None, frame_end=None, progress=None):

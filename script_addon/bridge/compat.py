@@ -95,6 +95,44 @@ def new_fcurve(id_data, data_path, index=0, group=""):
     return fc
 
 
+class CurveWriter:
+    """The F-curves of one ID made in one go: the F-curve collection (and on
+    slotted actions the channel bag, which owns the groups) is looked up
+    once, not per curve (the bake writes hundreds)."""
+
+    def __init__(self, id_data):
+        self.curves = fcurves(id_data, create=True)
+        self._bag = None
+        self._groups = {}
+        if SLOTTED:
+            ad = id_data.animation_data
+            self._bag = _channelbag(ad.action, ad.action_slot, False)
+
+    def curve(self, data_path, index=0, group=""):
+        """A new (or the existing) F-curve for ``data_path[index]``."""
+        curves = self.curves
+        fc = curves.find(data_path, index=index)
+        if fc is not None:
+            return fc
+        if not SLOTTED:
+            return curves.new(data_path, index=index, action_group=group)
+        fc = curves.new(data_path, index=index)
+        bag = self._bag
+        if group and bag is not None:
+            grp = self._groups.get(group)
+            if grp is None:
+                grp = bag.groups.get(group) or bag.groups.new(group)
+                self._groups[group] = grp
+            fc.group = grp
+        return fc
+
+    def drop(self, data_path, index=0):
+        """Remove the F-curve for ``data_path[index]``, if there is one."""
+        fc = self.curves.find(data_path, index=index)
+        if fc is not None:
+            self.curves.remove(fc)
+
+
 def remove_fcurve(id_data, fc):
     curves = fcurves(id_data)
     if curves is not None:

@@ -77,6 +77,7 @@ class World:
         self.dirty: set = set()       # ids whose transform/visibility/colour changed
         self._events: list = []
         self.contact = None           # the last objcollision hit (meshcollision.Contact)
+        self.structure = 0            # counts structure events and restores (bake's recorder)
 
     # ----------------------------------------------------------- lookup
     def __contains__(self, name) -> bool:
@@ -175,6 +176,7 @@ class World:
         return out
 
     def _event(self, kind, node, name="", parent=None):
+        self.structure += 1
         if self._events and self._events[0].kind == "reset":
             return
         if len(self._events) >= EVENT_LIMIT:
@@ -485,6 +487,7 @@ class World:
     def restore(self, snap: WorldSnapshot):
         """Return to a snapshot. Emits the structure events that turn the
         current world into the snapshot's and marks every changed node dirty."""
+        self.structure += 1
         wanted = {rec[0] for rec in snap.records}
         old_state = {i: n._state() for i, n in self._nodes.items()}
         gone = [n for n in self._nodes.values() if n.id not in wanted]
