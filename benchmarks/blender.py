@@ -4,7 +4,11 @@
     ``pxyz`` and ``rz`` every frame, against a hand-written Python
     ``frame_change_pre`` handler setting the same properties on the same
     objects (both timed through ``scene.frame_set``, so both include Blender's
-    own evaluation of the frame). Target: at most 1.5x the handler's time.
+    own evaluation of the frame), in CPU time per frame, the replays of the
+    two sides alternating. Target: at most 1.15x the handler's time.
+    The instances are started by one root script in its first cycle (a
+    top-level ``play`` waits for its tree to stop: 1,000 plays in a row would
+    drive one object at a time).
 (b) Baking 200 objects x 500 frames with ``bridge.bake`` against a naive
     loop (``frame_set`` then ``keyframe_insert`` of location and rotation for
     every object at every frame). The scripts' own run (the 500 cycles, which
@@ -17,8 +21,8 @@
     20 cycles: a backward seek restores the nearest checkpoint and runs
     forward from it), in time and in cycles run.
 
-Times are the best of a few repeats (time.perf_counter). Needs the ``bpy``
-module (the PyPI package) in the Python that runs it.
+Times are the best of a few repeats (time.perf_counter; (a) time.process_time).
+Needs the ``bpy`` module (the PyPI package) in the Python that runs it.
 """
 
 import math
@@ -84,26 +88,29 @@ def run_program(scene, n, name="bench.s"):
     return sess
 
 
-def frames_time(scene, frames):
-    """(first play, best replay) time per frame of frames 2..frames+1."""
-    def play():
-        scene.frame_set(1)
-        for f in range(2, frames + 2):
-            scene.frame_set(f)
-    t0 = time.perf_counter()
-    play()                      # the first play also takes the checkpoints
-    first = (time.perf_counter() - t0) / frames
-    return first, best(play) / frames
+def play(scene, frames):
+    """CPU seconds per frame of a play of frames 2..frames+1 (from frame 1):
+    the process's CPU time, which other processes' load on a shared machine
+    changes much less than the wall clock (Blender's evaluation threads are
+    counted too)."""
+    scene.frame_set(1)
+    t0 = time.process_time()
+    for f in range(2, frames + 2):
+        scene.frame_set(f)
+    return (time.process_time() - t0) / frames
 
 
 # --------------------------------------------------------------------- (a)
 def bench_play():
+    """((first play, best replay), (None, best handler play)) per frame. The
+    replays of the two sides alternate, so that a change of the machine's
+    load hits both: while the handler plays, the session is taken out of
+    the sessions the frame change handler seeks (and put back after)."""
     scene = fresh()
     sess = run_program(scene, PLAY_OBJECTS)
-    script = frames_time(scene, PLAY_FRAMES)
+    first = play(scene, PLAY_FRAMES)      # the first play also takes the checkpoints
     # the same objects, driven by a hand-written handler
     objects = [o for o in sess.mirror.objects.values() if o.name != "cube"]
-    sess.detach()
     ks = [float(o.name[1:]) for o in objects]
     pairs = list(zip(objects, ks))
     sin, cos = math.sin, math.cos
@@ -114,12 +121,18 @@ def bench_play():
             obj.location = (k * 0.01 + sin(t * 0.05 + k), cos(t * 0.05 + k), k * 0.001)
             obj.rotation_euler[2] = t * 0.02 + k
 
-    bpy.app.handlers.frame_change_pre.append(handler)
-    try:
-        python = frames_time(scene, PLAY_FRAMES)
-    finally:
-        bpy.app.handlers.frame_change_pre.remove(handler)
-    return script, python
+    script, python = [], []
+    for _ in range(REPEATS):
+        script.append(play(scene, PLAY_FRAMES))
+        del S.SESSIONS[sess.key]
+        bpy.app.handlers.frame_change_pre.append(handler)
+        try:
+            python.append(play(scene, PLAY_FRAMES))
+        finally:
+            bpy.app.handlers.frame_change_pre.remove(handler)
+            S.SESSIONS[sess.key] = sess
+    sess.detach()
+    return (first, min(script)), (None, min(python))
 
 
 # --------------------------------------------------------------------- (b)
@@ -183,10 +196,10 @@ def main():
     try:
         (first, script), (_, python) = bench_play()
         print(f"(a) play, {PLAY_OBJECTS} objects, each driven by its own script instance:")
-        print(f"    Script session      {script * 1e3:8.2f} ms/frame   (first play, taking "
-              f"checkpoints: {first * 1e3:.2f} ms/frame)")
-        print(f"    Python handler      {python * 1e3:8.2f} ms/frame")
-        print(f"    ratio               {script / python:8.2f}x   (target <= 1.5x; first "
+        print(f"    Script session      {script * 1e3:8.2f} CPU ms/frame   (first play, "
+              f"taking checkpoints: {first * 1e3:.2f})")
+        print(f"    Python handler      {python * 1e3:8.2f} CPU ms/frame")
+        print(f"    ratio               {script / python:8.2f}x   (target <= 1.15x; first "
               f"play {first / python:.2f}x)")
 
         ours, naive, t_set, keyed, curves, tm = bench_bake()
