@@ -45,7 +45,7 @@ STEP_TWO_LATE_IMPORTS = {
     ("script_addon.runtime.interp", "script_addon.tracks"),
 }
 MAX_LINES = 600
-STEP_TWO_LONG = {"script_addon/lang/compiler.py", "script_addon/bridge/fcurve_tracks.py"}
+STEP_TWO_LONG = {"script_addon/bridge/fcurve_tracks.py"}
 
 
 # ---------------------------------------------------------------------------
@@ -305,7 +305,6 @@ def test_the_builtins_depend_downward_only():
 #: Modules that still spell a generated-name prefix themselves instead of
 #: asking script_addon/lang/names.py (step two: issue 11 rewrites them now).
 STEP_TWO_PREFIX_USERS = {
-    "script_addon.lang.compiler",       # codegen
     "script_addon.runtime.interp",      # the top level and snapshots
     "script_addon.bridge.session",      # the setobj wrapper
     "script_addon.bridge.fcurve_tracks",  # built-in wrappers, patch_checkpoints

@@ -1,53 +1,31 @@
-"""The compiler's data side (SPEC §14): vectors, arrays, lvalues, built-in calls.
+"""The code generator's data side (SPEC §14): vectors, arrays, places, built-in calls.
 
-:class:`DataCompiler` is a mixin of :class:`~.compiler.Compiler`: it holds
-what the compiler does with vectors (``vec`` arithmetic inlined as tuple
-expressions), arrays (declaration types, indexing, element stores with their
+:class:`DataCompiler` is a mixin of :class:`~.codegen.CodeGen`: it holds
+what the generator does with vectors (``vec`` arithmetic inlined as tuple
+expressions), arrays (fresh values, indexing, element stores with their
 index checks), the assignable places other than plain variables (``a[i]``,
 ``v.x``, ``p[i].y``) and the type-checked calls of built-ins (a vector
-argument standing for three reals). The run-time helpers it calls are
-those of :mod:`script_addon.runtime.data`; the representations are those of
-:mod:`.types`.
+argument standing for three reals; every built-in is called the same way,
+from the registry's signature, with no special case here). Types and names
+come from the checking pass (``self.check``, :mod:`.checker`); the
+run-time helpers it calls are those of :mod:`script_addon.runtime.data`;
+the representations are those of :mod:`.types`.
 """
 
 from __future__ import annotations
 
 import ast
-import math
 
 from . import names
 from . import nodes as N
-from .symbols import CONSTANTS, value_type
-from .types import MAX_ELEMENTS, VECTOR_ZERO, ArrayType, TYPE_WORDS, is_array
+from .checker import RETURNS as _RETURNS
+from .exprgen import CHECKERS
+from .pyast import at as _loc, call as _call, name as _name, sub as _sub
+from .symbols import value_type
+from .types import VECTOR_ZERO, TYPE_WORDS, is_array
 
 _VOPS = ("+", "-", "*", "/")
 _KIND_TYPES = {"r": "real", "s": "string", "k": "track", "e": "event", "v": "vector"}
-_RETURNS = {"r": "real", "s": "string", "a": "any", "e": "event", "v": "vector"}
-CHECKERS = {t: names.helper(h) for t, h in (("real", "num"), ("string", "str"),
-                                             ("event", "event"), ("track", "track"),
-                                             ("vector", "vec"))}
-
-
-def _loc(py, n):
-    py.lineno = py.end_lineno = n.line
-    py.col_offset = max(0, n.col - 1)
-    py.end_col_offset = py.col_offset + 1
-    return py
-
-
-def _name(ident, ctx=None):
-    return ast.Name(id=ident, ctx=ctx or ast.Load())
-
-
-def _call(fn, args, n=None):
-    c = ast.Call(func=_name(fn), args=args, keywords=[])
-    return _loc(c, n) if n is not None else c
-
-
-def _sub(value, index, n=None):
-    s = ast.Subscript(value=value, slice=index if isinstance(index, ast.AST)
-                      else ast.Constant(value=index), ctx=ast.Load())
-    return _loc(s, n) if n is not None else s
 
 
 def _simple(a):
@@ -100,92 +78,15 @@ class _Ref:
 
 
 class DataCompiler:
-    """Mixin: the data side of :class:`~.compiler.Compiler`."""
+    """Mixin: the data side of :class:`~.codegen.CodeGen`."""
 
     # ------------------------------------------------------------ helpers
     def temp(self):
-        self._temps = getattr(self, "_temps", 0) + 1
-        return names.helper(f"t{self._temps}")
-
-    def hides(self, name, scope):
-        """Does a Script name hide the (not reserved) built-in ``name`` here?"""
-        b = self.builtins.get(name)
-        if b is None or getattr(b, "reserved", True):
-            return False
-        return name in scope.locals or name in self._visible or name in self.symbols.procs
-
-    def reserved(self, name):
-        """Is ``name`` a built-in that Script names cannot hide (Appendix B's)?"""
-        b = self.builtins.get(name)
-        return b is not None and getattr(b, "reserved", True)
+        """A fresh name for an operand evaluated once (``_S_tN``)."""
+        self.temps += 1
+        return names.helper(f"t{self.temps}")
 
     # ------------------------------------------------------------ types
-    def declared_type(self, n, base, dims, param=False):
-        """The type of a declaration ``base name dims`` (dims: nodes, None = open)."""
-        if not dims:
-            return base
-        if base == "tkptr" and not param:
-            raise self.error(n, "an array of tkptr is not allowed (declare a track array)")
-        sizes = []
-        for i, d in enumerate(dims):
-            if d is None:
-                if not param or i != 0:
-                    raise self.error(n, "only the first dimension of an array parameter "
-                                        "may be left open ('real m[][4]')")
-                sizes.append(None)
-                continue
-            sizes.append(self.array_size(d))
-        total = 1
-        for s in sizes:
-            total *= s or 1
-        if total > MAX_ELEMENTS:
-            raise self.error(n, f"array of {total} elements is too large (at most "
-                                f"{MAX_ELEMENTS} elements per array)")
-        return ArrayType("track" if base == "tkptr" else base, tuple(sizes))
-
-    def decl_type(self, item, base):
-        """The type of the declarator ``item`` of a ``base`` declaration."""
-        t = self.declared_type(item, base, item.dims)
-        if is_array(t) and item.init is not None:
-            raise self.error(item.init, "an array cannot have an initial value "
-                                        "(assign its elements)")
-        return t
-
-    def array_size(self, d):
-        v = self.constant(d)
-        if v is None:
-            raise self.error(d, "an array size must be a constant expression")
-        if not (v >= 1 and float(v).is_integer()):
-            raise self.error(d, f"an array size must be a whole number of at least 1, "
-                                f"not {v:g}")
-        if v > MAX_ELEMENTS:
-            raise self.error(d, f"array of {v:.0f} elements is too large (at most "
-                                f"{MAX_ELEMENTS} elements per array)")
-        return int(v)
-
-    def constant(self, e):
-        """The value of a constant expression (numbers, PI E HUGE, arithmetic), else None."""
-        t = type(e)
-        if t is N.Num:
-            return e.value
-        if t is N.Var and e.name in CONSTANTS:
-            return CONSTANTS[e.name]
-        if t is N.UnOp and e.op == "-":
-            v = self.constant(e.operand)
-            return None if v is None else -v
-        if t is N.BinOp and e.op in ("+", "-", "*", "/", "%", "^"):
-            a, b = self.constant(e.left), self.constant(e.right)
-            if a is None or b is None:
-                return None
-            try:
-                return {"+": lambda: a + b, "-": lambda: a - b, "*": lambda: a * b,
-                        "/": lambda: a / b, "%": lambda: math.fmod(a, b),
-                        "^": lambda: math.pow(a, b)}[e.op]()
-            except (ZeroDivisionError, ValueError, OverflowError):
-                raise self.error(e, "bad constant expression (division by zero or "
-                                    "out of range)") from None
-        return None
-
     def default_value(self, t):
         """The Python expression of a fresh variable of type ``t`` (locals)."""
         if is_array(t):
@@ -197,43 +98,6 @@ class DataCompiler:
             return ast.Constant(value=VECTOR_ZERO)
         return ast.Constant(value={"real": 0.0, "string": "", "event": None,
                                    "tkptr": None}[t])
-
-    def static_type(self, e, scope):
-        """The type of ``e`` without compiling it ("any" when not known here)."""
-        t = type(e)
-        if t is N.Num:
-            return "real"
-        if t is N.Str:
-            return "string"
-        if t is N.Var:
-            if e.name in scope.locals:
-                return value_type(scope.locals[e.name])
-            if e.name in self._visible:
-                return value_type(self._visible[e.name])
-            return "real" if e.name in CONSTANTS else "any"
-        if t is N.BinOp:
-            if e.op not in _VOPS:
-                return "real"
-            x = e
-            while type(x) is N.BinOp and x.op in _VOPS:
-                if self.static_type(x.right, scope) == "vector":
-                    return "vector"
-                x = x.left
-            return "vector" if self.static_type(x, scope) == "vector" else "real"
-        if t is N.UnOp:
-            return self.static_type(e.operand, scope) if e.op == "-" else "real"
-        if t is N.Call:
-            b = self.builtins.get(e.name)
-            if b is not None and not self.hides(e.name, scope):
-                return _RETURNS.get(b.returns, "any")
-            p = self.symbols.procs.get(e.name)
-            return (p.ret or "any") if p is not None else "any"
-        if t is N.Index:
-            bt = self.static_type(e.base, scope)
-            return bt.row() if is_array(bt) else "any"
-        if t is N.Assign:
-            return self.static_type(e.target, scope)
-        return "real"
 
     def array_label(self, e):
         """How an error names the array indexed at ``e``: "array 'a'" or
@@ -277,10 +141,6 @@ class DataCompiler:
             raise self.error(e, f"'.{'xyz'[e.comp]}' needs a vector, not {TYPE_WORDS[bt]}")
         return _sub(base, e.comp, e), "real"
 
-    def vector_involved(self, e, scope):
-        return (self.static_type(e.left, scope) == "vector" or
-                self.static_type(e.right, scope) == "vector")
-
     def vector_binop(self, e, scope):
         """A vector expression as one tuple of three scalar expressions: the
         operators of a tree like ``p + v * dt`` are fused per component, each
@@ -292,7 +152,7 @@ class DataCompiler:
         t = type(e)
         if t is N.BinOp and e.op in _VOPS:
             op = e.op
-            lt, rt = self.static_type(e.left, scope), self.static_type(e.right, scope)
+            lt, rt = self.check.static_type(e.left, scope), self.check.static_type(e.right, scope)
             pyop = {"+": ast.Add, "-": ast.Sub, "*": ast.Mult, "/": ast.Div}[op]
             if op in "+-" and lt == rt == "vector":
                 L, R = self.components(e.left, scope), self.components(e.right, scope)
@@ -311,7 +171,7 @@ class DataCompiler:
             left, lt = self._value(e.left, scope)     # errors, and values of unknown type
             right, rt = self._value(e.right, scope)
             value = self.vector_arith(e, op, left, lt, right, rt)
-        elif t is N.UnOp and e.op == "-" and self.static_type(e.operand, scope) == "vector":
+        elif t is N.UnOp and e.op == "-" and self.check.static_type(e.operand, scope) == "vector":
             return [_loc(ast.UnaryOp(op=ast.USub(), operand=c), e)
                     for c in self.components(e.operand, scope)]
         else:
@@ -379,7 +239,7 @@ class DataCompiler:
         index, type, label, node) or ("comp", inner place, component)."""
         t = type(target)
         if t is N.Var:
-            vt = self._target_type(target, target.name, scope)
+            vt = self.check.target_type(target, target.name, scope)
             if is_array(vt):
                 raise self.error(target, f"'{target.name}' is an array: whole arrays "
                                          "cannot be assigned (assign its elements)")
@@ -417,7 +277,7 @@ class DataCompiler:
             return self._coerce(value_node, ptype, scope, what)
         sym = op[:-1]
         if ptype == "vector":
-            if sym in "+-" and self.static_type(value_node, scope) == "vector":
+            if sym in "+-" and self.check.static_type(value_node, scope) == "vector":
                 cur = _Ref(self, current())
                 C = [_sub(cur.use(), i) for i in range(3)]
                 R = self.components(value_node, scope)

@@ -14,6 +14,13 @@ Top-level variables are globals (they live in the Runtime's ``G``, which is
 snapshotted), so the whole continuation is that one number: ``_S_K`` is a
 small copyable record (:class:`script_addon.runtime.timeline.TopLevel`).
 
+A top level without any play is "straight": its statements are handed on,
+every TOP_CHUNK of them, as a part ``_S_topN()`` (a function of its own,
+compiled and its Python AST freed at once: the memory a unit costs to
+compile stays bounded), and ``_S_unit`` calls the parts in order; the parts
+are nested in ``_S_unit`` (lang/compiler.py grafts their code in), so no
+global name is left behind.
+
 Only what contains a ``play`` is lowered: ``if``, ``while``, ``for`` and
 blocks around plays become jumps between blocks; every other statement
 (a numeric loop over globals too) compiles exactly as before, to real
@@ -28,7 +35,9 @@ import ast
 
 from . import names
 from . import nodes as N
+from .pyast import function as _function
 
+TOP_CHUNK = 64                   # top-level statements per part of a straight top level
 PC = names.helper("pc")          # the block being run (a Python local of _S_unit)
 K = names.helper("K")            # the continuation record (passed back to _S_play)
 
@@ -83,13 +92,16 @@ def _loc(py, n):
 class Lowering:
     """Builds ``_S_unit`` from the top-level items of one unit, in text order.
 
-    ``comp`` is the :class:`~script_addon.lang.compiler.Compiler` (its
-    ``_stmt``, ``_test`` and ``_script_args`` compile the pieces, so names
+    ``comp`` is the :class:`~script_addon.lang.codegen.CodeGen` (its
+    ``stmt``, ``_test`` and ``script_args`` compile the pieces, so names
     are declared and checked in the same order as everywhere else)."""
 
-    def __init__(self, comp, scope):
+    def __init__(self, comp, scope, sink=None):
         self.comp = comp
         self.scope = scope
+        self.sink = sink         # takes the parts of a straight top level (else None)
+        self.parts = []          # their names, in order
+        self.count = 0           # top-level items in block 0 since the last part
         self.blocks = [[]]
         self.homes = [None]      # the statement each block belongs to (positions)
         self.cur = 0
@@ -123,18 +135,33 @@ class Lowering:
             self.emit([arm])
             self._lower(s)
             return
-        stmts = self.comp._stmt(s, self.scope)
+        stmts = self.comp.stmt(s, self.scope)
         if stmts:
             self.emit([arm] + stmts)
 
+    def end_item(self):
+        """After each top-level item: a straight top level hands its
+        statements on as a part every TOP_CHUNK items."""
+        if self.sink is None:
+            return
+        self.count += 1
+        if self.count >= TOP_CHUNK and self.blocks[0]:
+            stmts, self.blocks[0], self.count = self.blocks[0], [], 0
+            name = names.helper(f"top{len(self.parts)}")
+            glob = sorted(self.scope.assigned_globals)
+            fn = _function(name, [], ([ast.Global(names=glob)] if glob else []) + stmts)
+            fn.lineno, fn.col_offset = stmts[0].lineno, stmts[0].col_offset
+            self.parts.append((name, fn.lineno, fn.col_offset))
+            self.sink([fn])
+
     def _lower(self, s):
         if not self._needs(s):
-            self.emit(self.comp._stmt(s, self.scope))
+            self.emit(self.comp.stmt(s, self.scope))
             return
         comp, scope = self.comp, self.scope
         t = type(s)
         if t is N.Play:
-            args = comp._script_args(s, scope)
+            args = comp.script_args(s, scope)
             after = self._new(s)
             self.plays += 1
             call = ast.Call(func=_name(names.helper("play")),
@@ -166,20 +193,20 @@ class Lowering:
             self._loop(s, s.init, s.cond, s.step, s.body)
         elif t is N.Break or t is N.Continue:
             if not self.loops:       # the compiler says "break outside a loop"
-                self.emit(comp._stmt(s, scope))
+                self.emit(comp.stmt(s, scope))
                 return
             brk, cont = self.loops[-1]
             self.emit(self._jump(brk if t is N.Break else cont, s))
         else:                        # pragma: no cover - _needs covers the rest
-            self.emit(comp._stmt(s, scope))
+            self.emit(comp.stmt(s, scope))
 
     def _loop(self, s, init, cond, step, body):
         comp, scope = self.comp, self.scope
         if init is not None:
-            self.emit(comp._stmt(N.ExprStmt(init.line, init.col, init), scope))
+            self.emit(comp.stmt(N.ExprStmt(init.line, init.col, init), scope))
         # compiled in the compiler's order: condition, step, body
         test = comp._test(cond, scope) if cond is not None else ast.Constant(True)
-        step_py = (comp._stmt(N.ExprStmt(step.line, step.col, step), scope)
+        step_py = (comp.stmt(N.ExprStmt(step.line, step.col, step), scope)
                    if step is not None else [])
         cond_b, body_b = self._new(s), self._new(body)
         step_b, end_b = self._new(s), self._new(s)
@@ -203,8 +230,14 @@ class Lowering:
         """The ``_S_unit(_S_K, _S_pc)`` FunctionDef; ``glob`` the globals it
         assigns."""
         head = [ast.Global(names=glob)] if glob else []
+        for name, line, col in self.parts:     # stubs: the compiler grafts the parts in
+            stub = _function(name, [], [ast.Pass()])
+            run = ast.Expr(value=ast.Call(func=_name(name), args=[], keywords=[]))
+            for x in (stub, run):
+                x.lineno, x.col_offset = line, col
+            head += [stub, run]
         if self.plays == 0:
-            body = head + (self.blocks[0] or [ast.Pass()])
+            body = head + (self.blocks[0] or ([] if self.parts else [ast.Pass()]))
         else:
             self.emit([ast.Return(value=ast.Constant(None))])
             loop = ast.While(test=ast.Constant(True),
