@@ -24,7 +24,16 @@ class Node:
 
 
 def _node(name, *fields):
-    return type(name, (Node,), {"__slots__": fields, "fields": fields})
+    """A node class with ``fields``; its ``__init__`` assigns them directly
+    (the parser makes ~9 nodes per statement: the generic loop of
+    :class:`Node` would cost a tenth of parsing)."""
+    params = "".join(f", {f}=None" for f in fields)
+    body = "".join(f"\n    self.{f} = {f}" for f in fields)
+    ns = {}
+    exec(f"def __init__(self, line, col{params}):\n    self.line = line"
+         f"\n    self.col = col{body}\n", ns)
+    return type(name, (Node,), {"__slots__": fields, "fields": fields,
+                                "__init__": ns["__init__"]})
 
 
 # expressions

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import os
 import re
+from sys import intern
 
 from lark import Lark, Token, Transformer
 
@@ -268,16 +269,17 @@ class Tok:
 _OPERATORS = ["||", "&&", "==", "!=", ">=", "<=", "++", "--", "+=", "-=", "*=", "/=",
               "%=", "^=", ">", "<", "+", "-", "*", "/", "%", "^", "!", "=", ",", ";",
               "(", ")", "{", "}", "[", "]", "."]
-_TOKEN_RE = re.compile(r"""
-    (?P<ws>[ \t\f\r]+)
-  | (?P<nl>\n)
+# the blanks before a token are part of its match (one match per token)
+_BLANKS = re.compile(r"[ \t\f\r]*")
+_TOKEN_RE = re.compile(r"""[ \t\f\r]*(?:
+    (?P<nl>\n)
   | (?P<comment>/\*)
   | (?P<line_comment>//[^\n]*)
   | (?P<NUMBER>(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+]?\d+)?)
   | (?P<NAME>[A-Za-z_][A-Za-z0-9_]*)
   | (?P<STRING>"(?:[^"\\\n]|\\.)*")
   | (?P<op>""" + "|".join(re.escape(o) for o in _OPERATORS) + r""")
-""", re.VERBOSE)
+)""", re.VERBOSE)
 
 
 class _Tables:
@@ -302,6 +304,9 @@ class _Tables:
         table = inner.parse_table
         rules = {}
         for rule, cb in inner.callbacks.items():
+            if rule.options.expand1 and not rule.alias and len(rule.expansion) == 1 \
+                    and not rule.expansion[0].is_term:
+                cb = None         # "?a: b": b's value is a's, no call (most reductions)
             rules[rule] = (len(rule.expansion), str(rule.origin.name), cb)
         # plain-str keys and precomputed reductions: the driver's hot loop
         # then does no lark object comparisons
@@ -332,32 +337,39 @@ def _tokens(text, tables, err):
     while pos < n:
         m = match(text, pos)
         if m is None:
+            pos = _BLANKS.match(text, pos).end()
+            if pos == n:
+                break
             col = pos - line_start + 1
             if text[pos] == '"':
                 raise err("unterminated string", line, col)
             raise err(f"unexpected character {text[pos]!r}", line, col)
         kind = m.lastgroup
         end = m.end()
-        if kind == "ws" or kind == "line_comment":
+        if kind == "line_comment":
             pass
         elif kind == "nl":
             line += 1
             line_start = end
         elif kind == "comment":
+            start = m.start(kind)
             close = text.find("*/", end)
             if close < 0:
-                raise err("unterminated comment", line, pos - line_start + 1, Incomplete)
+                raise err("unterminated comment", line, start - line_start + 1, Incomplete)
             end = close + 2
-            nls = text.count("\n", pos, end)
+            nls = text.count("\n", start, end)
             if nls:
                 line += nls
-                line_start = text.rfind("\n", pos, end) + 1
+                line_start = text.rfind("\n", start, end) + 1
         else:
-            value = m.group()
+            value = m[kind]
+            pos = end - len(value)
             if kind == "op":
                 ttype = ops[value]
+                value = intern(value)
             elif kind == "NAME":
                 ttype = keywords.get(value, "NAME")
+                value = intern(value)     # one string per name, not per use
             else:
                 ttype = kind
             yield Tok(ttype, value, line, pos - line_start + 1)
@@ -385,6 +397,10 @@ def _drive(tokens, tables, err, lark_names):
                 push_value(tok)
                 break
             size, origin, callback = arg
+            if callback is None:      # "?a: b": the value stays on the stack
+                state_stack.pop()
+                push_state(states[state_stack[-1]][origin][1])
+                continue
             if size:
                 children = value_stack[-size:]
                 del state_stack[-size:]
