@@ -24,7 +24,7 @@ from . import names
 from . import nodes as N
 from .data import DataCompiler
 from .exprgen import ExprGen
-from .pyast import LOAD, STORE, at, call, const, function
+from .pyast import LOAD, STORE, at, call, const, function, spread
 from .types import TYPE_WORDS, is_array
 
 
@@ -39,7 +39,7 @@ class ScriptLayout:
 
 
 def _assign(target, value, n=None):
-    a = ast.Assign(targets=[target], value=value)
+    a = ast.Assign([target], value)
     return at(a, n) if n is not None else a
 
 
@@ -82,7 +82,8 @@ class CodeGen(ExprGen, DataCompiler):
                     value = self._coerce(item.init, t, scope, f"'{item.name}'")
                 else:
                     value = self.default_value(t)
-                out.append(_assign(ast.Name(id=names.var(item.name), ctx=STORE), value, item))
+                out.append(spread(_assign(ast.Name(id=names.var(item.name), ctx=STORE), value),
+                                  item))
         return out
 
     def _function(self, p, scope):
@@ -90,12 +91,12 @@ class CodeGen(ExprGen, DataCompiler):
         body = self._local_inits(p, scope)
         for s in p.body.body:
             body.extend(self.stmt(s, scope))
-        body.append(ast.Return(value=const(0.0)))
+        body.append(at(ast.Return(value=at(const(0.0), p)), p))
         if scope.assigned_globals:
-            body.insert(0, ast.Global(names=sorted(scope.assigned_globals)))
-        fn = function(names.func(p.name), [names.var(n) for _, n in params], body)
+            body.insert(0, at(ast.Global(names=sorted(scope.assigned_globals)), p))
+        fn = function(names.func(p.name), [names.var(n) for _, n in params], body, p)
         self.unit.functions.append(p.name)
-        return [at(fn, p)]
+        return [fn]
 
     def _script(self, p, scope):
         params = self.check.symbols.procs[p.name].params
@@ -119,10 +120,10 @@ class CodeGen(ExprGen, DataCompiler):
         pack = ast.Assign(targets=[ast.Attribute(value=ast.Name(id=names.INSTANCE, ctx=LOAD),
                                                  attr="m", ctx=STORE)],
                           value=ast.List(elts=pack_elts, ctx=LOAD))
-        body = [at(unpack, p)] + act_body + [at(pack, p)]
+        body = [spread(unpack, p)] + act_body + [spread(pack, p)]
         if scope.assigned_globals:
-            body.insert(0, ast.Global(names=sorted(scope.assigned_globals)))
-        act = function(names.activation(p.name), [names.INSTANCE], body)
+            body.insert(0, at(ast.Global(names=sorted(scope.assigned_globals)), p))
+        act = function(names.activation(p.name), [names.INSTANCE], body, p)
         # the constructor of an instance's memory
         new_scope = type(scope)("script", p.name)
         new_scope.locals = dict(scope.locals)
@@ -130,12 +131,13 @@ class CodeGen(ExprGen, DataCompiler):
         new_body += self._local_inits(p, new_scope)
         mem = [ast.Name(id=s, ctx=LOAD) for s in slots[:t_index + 1]] + \
             [const(False)] * scope.on_count
-        new_body.append(ast.Return(value=ast.List(elts=mem, ctx=LOAD)))
+        new_body[0] = spread(new_body[0], p)
+        new_body.append(spread(ast.Return(value=ast.List(elts=mem, ctx=LOAD)), p))
         if new_scope.assigned_globals:
-            new_body.insert(0, ast.Global(names=sorted(new_scope.assigned_globals)))
-        new = function(names.creation(p.name), [names.var(n) for n in pnames], new_body)
+            new_body.insert(0, at(ast.Global(names=sorted(new_scope.assigned_globals)), p))
+        new = function(names.creation(p.name), [names.var(n) for n in pnames], new_body, p)
         self.unit.scripts.append(ScriptLayout(p.name, slots, names_, t_index, len(pnames)))
-        return [at(act, p), at(new, p)]
+        return [act, new]
 
     def top_decl(self, d, scope):
         """A top-level declaration: its globals declared, their initial values stored."""
@@ -167,7 +169,7 @@ class CodeGen(ExprGen, DataCompiler):
             self.check.numeric_var(e, e.name, scope, e.op)
             target = self._store_name(e, e.name, scope)
             op = ast.Add() if e.op == "++" else ast.Sub()
-            return [at(ast.AugAssign(target=target, op=op, value=const(1.0)), e)]
+            return [at(ast.AugAssign(target=target, op=op, value=at(const(1.0), e)), e)]
         value, _ = self._value(e, scope)
         return [at(ast.Expr(value=value), e)]
 
@@ -182,7 +184,7 @@ class CodeGen(ExprGen, DataCompiler):
 
     def s_if(self, s, scope):
         test = self._test(s.cond, scope)
-        body = self.stmt(s.then, scope) or [ast.Pass()]
+        body = self.stmt(s.then, scope) or [at(ast.Pass(), s.cond)]
         orelse = self.stmt(s.orelse, scope) if s.orelse is not None else []
         return [at(ast.If(test=test, body=body, orelse=orelse), s.cond)]
 
@@ -191,7 +193,7 @@ class CodeGen(ExprGen, DataCompiler):
         test = self._test(s.cond, scope)
         scope.loops.append([])
         try:
-            body = self.stmt(s.body, scope) or [ast.Pass()]
+            body = self.stmt(s.body, scope) or [at(ast.Pass(), s)]
         finally:
             scope.loops.pop()
         return [at(ast.While(test=test, body=body, orelse=[]), s)]
@@ -201,7 +203,7 @@ class CodeGen(ExprGen, DataCompiler):
         out = []
         if s.init is not None:
             out.extend(self.stmt(N.ExprStmt(s.init.line, s.init.col, s.init), scope))
-        test = self._test(s.cond, scope) if s.cond is not None else const(True)
+        test = self._test(s.cond, scope) if s.cond is not None else at(const(True), s)
         step = (self.stmt(N.ExprStmt(s.step.line, s.step.col, s.step), scope)
                 if s.step is not None else [])
         scope.loops.append(step)
@@ -209,7 +211,8 @@ class CodeGen(ExprGen, DataCompiler):
             body = self.stmt(s.body, scope)
         finally:
             scope.loops.pop()
-        out.append(at(ast.While(test=test, body=(body + step) or [ast.Pass()], orelse=[]), s))
+        out.append(at(ast.While(test=test, body=(body + step) or [at(ast.Pass(), s)],
+                                orelse=[]), s))
         return out
 
     def s_break(self, s, scope):
@@ -229,7 +232,7 @@ class CodeGen(ExprGen, DataCompiler):
         if scope.kind == "top":
             raise self.error(s, "return outside a function")
         if s.value is None:
-            value = const(0.0)
+            value = at(const(0.0), s)
         else:
             value, vt = self._value(s.value, scope)
             if is_array(vt):
@@ -249,8 +252,8 @@ class CodeGen(ExprGen, DataCompiler):
             raise self.error(s, "start is only allowed inside a script "
                                 "(use play at top level)")
         args = self.script_args(s, scope)
-        instance = ast.Name(id=names.INSTANCE, ctx=LOAD)
-        script = ast.Name(id=names.script(s.name), ctx=LOAD)
+        instance = at(ast.Name(id=names.INSTANCE, ctx=LOAD), s)
+        script = at(ast.Name(id=names.script(s.name), ctx=LOAD), s)
         value = call(names.helper("start"), [instance, script] + args, s)
         self.unit.descriptions[(s.line, s.col)] = f"start {s.name}"
         if s.target is None:
@@ -266,7 +269,7 @@ class CodeGen(ExprGen, DataCompiler):
     def s_stop(self, s, scope):
         if scope.kind != "script":
             raise self.error(s, "stop is only allowed inside a script")
-        instance = ast.Name(id=names.INSTANCE, ctx=LOAD)
+        instance = at(ast.Name(id=names.INSTANCE, ctx=LOAD), s)
         if s.event is None:
             return [at(ast.Expr(value=call(names.helper("kill"), [instance], s)), s),
                     at(ast.Return(value=None), s)]
@@ -274,7 +277,7 @@ class CodeGen(ExprGen, DataCompiler):
         if et not in ("event", "any"):
             raise self.error(s.event, f"stop needs an event, not {TYPE_WORDS[et]}")
         test = call(names.helper("stop"), [ev, instance], s)
-        return [at(ast.If(test=test, body=[ast.Return(value=None)], orelse=[]), s)]
+        return [at(ast.If(test=test, body=[at(ast.Return(value=None), s)], orelse=[]), s)]
 
     def s_on(self, s, scope):
         if scope.kind != "script":
@@ -283,11 +286,12 @@ class CodeGen(ExprGen, DataCompiler):
         scope.on_count += 1
         test = self._test(s.cond, scope)
         body = self.stmt(s.body, scope)
-        inner = ast.If(test=ast.UnaryOp(op=ast.Not(), operand=ast.Name(id=flag, ctx=LOAD)),
-                       body=[_assign(ast.Name(id=flag, ctx=STORE), const(True))] + body,
-                       orelse=[])
-        off = _assign(ast.Name(id=flag, ctx=STORE), const(False))
-        return [at(ast.If(test=test, body=[inner], orelse=[off]), s)]
+        inner = ast.If(test=spread(ast.UnaryOp(op=ast.Not(),
+                                               operand=ast.Name(id=flag, ctx=LOAD)), s),
+                       body=[spread(_assign(ast.Name(id=flag, ctx=STORE), const(True)), s)]
+                       + body, orelse=[])
+        off = spread(_assign(ast.Name(id=flag, ctx=STORE), const(False)), s)
+        return [at(ast.If(test=test, body=[at(inner, s)], orelse=[off]), s)]
 
     def s_decl(self, s, scope):
         raise self.error(s, "declarations must come before the statements")

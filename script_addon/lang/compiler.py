@@ -30,7 +30,7 @@ from . import nodes as N
 from .checker import MAX_LOOPS, Checker, Scope
 from .codegen import CodeGen, ScriptLayout
 from .exprgen import MAX_DEPTH
-from .pyast import fix_locations, function
+from .pyast import fix_locations, function, place
 from .toplevel import Lowering, has_play
 
 __all__ = ["Compiler", "Unit", "ScriptLayout", "MAX_DEPTH", "MAX_LOOPS", "stack_depth"]
@@ -137,8 +137,15 @@ class _Batches:
 
     def _compile(self, body):
         module = ast.Module(body=body, type_ignores=[])
-        fix_locations(module)
-        return compile(module, self.filename, "exec", dont_inherit=True, optimize=0)
+        try:
+            return compile(module, self.filename, "exec", dont_inherit=True, optimize=0)
+        except TypeError:
+            # the generator positions almost every node as it builds it; a
+            # batch with a node it left without a position ("required field
+            # lineno missing") is compiled again with every such node at its
+            # parent's position
+            fix_locations(module)
+            return compile(module, self.filename, "exec", dont_inherit=True, optimize=0)
 
     def _flush(self):
         fns, self.pending, self.size = self.pending, [], 0
@@ -159,9 +166,9 @@ class _Batches:
             self._flush()
             stubs = []
             for name in self.order:
-                stub = function(name, [], [ast.Pass()])
-                stub.lineno, stub.col_offset = unit_fn.lineno, unit_fn.col_offset
-                stubs.append(stub)
+                line, col = unit_fn.lineno, unit_fn.col_offset
+                stubs.append(place(function(name, [], [place(ast.Pass(), line, col)]),
+                                   line, col))
             code = self._compile(stubs + self.pending + [unit_fn])
         else:
             code = self._compile(self.pending + [unit_fn])

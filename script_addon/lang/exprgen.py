@@ -29,6 +29,7 @@ RELOPS = {"<": ast.Lt, "<=": ast.LtE, ">": ast.Gt, ">=": ast.GtE,
 CHECKERS = {t: names.helper(h) for t, h in (("real", "num"), ("string", "str"),
                                              ("event", "event"), ("track", "track"),
                                              ("vector", "vec"))}
+VAR = names.VAR          # (names.var(), inlined: the generator's hottest path)
 _NUM = names.helper("num")
 _FMOD = names.helper("fmod")
 _POW = names.helper("pow")
@@ -58,13 +59,13 @@ class ExprGen:
 
     # ------------------------------------------------------------ names
     def _load_name(self, n, name, scope):
-        return at(ast.Name(id=names.var(name), ctx=LOAD), n)
+        return at(ast.Name(VAR + name, LOAD), n)
 
     def _store_name(self, n, name, scope):
-        py = names.var(name)
+        py = VAR + name
         if name not in scope.locals:
             scope.assigned_globals.add(py)
-        return at(ast.Name(id=py, ctx=STORE), n)
+        return at(ast.Name(py, STORE), n)
 
     def _assigned_value(self, n, name, op, value_node, target_type, scope):
         return self.new_value(n, op, lambda: self._load_name(n, name, scope), target_type,
@@ -85,10 +86,10 @@ class ExprGen:
 
     # ------------------------------------------------------------ one per node type
     def expr_num(self, e, scope):
-        return at(ast.Constant(value=e.value), e), "real"
+        return at(ast.Constant(e.value), e), "real"
 
     def expr_str(self, e, scope):
-        return at(ast.Constant(value=e.value), e), "string"
+        return at(ast.Constant(e.value), e), "string"
 
     def expr_var(self, e, scope):
         vt = self.check.var_type(e, e.name, scope)
@@ -102,8 +103,8 @@ class ExprGen:
         if e.op == "-":
             operand = self._numeric(e.operand, scope, "-")
             return at(ast.UnaryOp(op=ast.USub(), operand=operand), e), "real"
-        return at(bool_to_real(ast.UnaryOp(op=ast.Not(), operand=self._test(
-            e.operand, scope, "!"))), e), "real"
+        return bool_to_real(at(ast.UnaryOp(op=ast.Not(), operand=self._test(
+            e.operand, scope, "!")), e), e), "real"
 
     def expr_assign(self, e, scope):
         if e.name is None:
@@ -118,12 +119,12 @@ class ExprGen:
             return self.incdec_expr(e, scope)
         self.check.numeric_var(e, e.name, scope, e.op)
         op = ast.Add() if e.op == "++" else ast.Sub()
-        new = ast.BinOp(left=self._load_name(e, e.name, scope), op=op, right=const(1.0))
-        walrus = ast.NamedExpr(target=self._store_name(e, e.name, scope), value=new)
+        new = at(ast.BinOp(self._load_name(e, e.name, scope), op, at(const(1.0), e)), e)
+        walrus = at(ast.NamedExpr(target=self._store_name(e, e.name, scope), value=new), e)
         if e.prefix:
             return at(walrus, e), "real"
-        old = ast.Subscript(value=ast.Tuple(elts=[self._load_name(e, e.name, scope), walrus],
-                                            ctx=LOAD), slice=const(0), ctx=LOAD)
+        old = ast.Subscript(value=at(ast.Tuple(elts=[self._load_name(e, e.name, scope), walrus],
+                                               ctx=LOAD), e), slice=at(const(0), e), ctx=LOAD)
         return at(old, e), "real"
 
     def expr_call(self, e, scope):
@@ -157,7 +158,7 @@ class ExprGen:
 
     def _arith(self, op, left, right, n):
         if op in ARITH:
-            return at(ast.BinOp(left=left, op=ARITH[op](), right=right), n)
+            return at(ast.BinOp(left, ARITH[op](), right), n)
         return call(_FMOD if op == "%" else _POW, [left, right], n)
 
     def _chain(self, e, ops, first, operand, combine):
@@ -184,11 +185,11 @@ class ExprGen:
         for i in range(0, len(spine), CHAIN_CHUNK):
             for n in spine[i:i + CHAIN_CHUNK]:
                 acc = combine(n, acc, operand(n.right, n.op))
-            elts.append(at(ast.NamedExpr(target=ast.Name(id=name, ctx=STORE), value=acc),
-                           spine[i]))
-            acc = ast.Name(id=name, ctx=LOAD)
-        return at(ast.Subscript(value=ast.Tuple(elts=elts, ctx=LOAD),
-                                slice=const(-1), ctx=LOAD), e)
+            elts.append(at(ast.NamedExpr(target=at(ast.Name(id=name, ctx=STORE), spine[i]),
+                                         value=acc), spine[i]))
+            acc = at(ast.Name(id=name, ctx=LOAD), spine[i])
+        return at(ast.Subscript(value=at(ast.Tuple(elts=elts, ctx=LOAD), e),
+                                slice=at(const(-1), e), ctx=LOAD), e)
 
     def expr_binop(self, e, scope):
         op = e.op
@@ -207,8 +208,8 @@ class ExprGen:
             right = self._numeric(e.right, scope, op)
             return self._arith(op, left, right, e), "real"
         if op in LOGIC:
-            return at(bool_to_real(self._btest(e, scope)), e), "real"
-        return at(bool_to_real(self._compare(e, scope)), e), "real"
+            return bool_to_real(self._btest(e, scope), e), "real"
+        return bool_to_real(self._compare(e, scope), e), "real"
 
     # ------------------------------------------------------------ conditions
     def _compare(self, e, scope):
@@ -267,7 +268,7 @@ class ExprGen:
         if t is N.UnOp and e.op == "!":
             return self.nested(e, "expression", self._not, e, scope)
         value = self._numeric(e, scope, op)
-        return at(ast.Compare(left=value, ops=[ast.NotEq()], comparators=[const(0.0)]), e)
+        return at(ast.Compare(value, [ast.NotEq()], [at(const(0.0), e)]), e)
 
 
 #: The generator of each expression node type.

@@ -317,6 +317,7 @@ class _Tables:
         self.start = table.start_states["start"]
         self.end = table.end_states["start"]
         self.terminal_names = {t.name for t in lk.terminals}
+        self.chains = {}         # (below, top, token) -> top after pass-throughs
 
 
 _TABLES = None
@@ -380,6 +381,7 @@ def _tokens(text, tables, err):
 def _drive(tokens, tables, err, lark_names):
     """The LALR(1) loop over lark's parse table, calling the builder's callbacks."""
     states = tables.states
+    chains = tables.chains
     state_stack = [tables.start]
     value_stack = []
     end_state = tables.end
@@ -397,9 +399,16 @@ def _drive(tokens, tables, err, lark_names):
                 push_value(tok)
                 break
             size, origin, callback = arg
-            if callback is None:      # "?a: b": the value stays on the stack
-                state_stack.pop()
-                push_state(states[state_stack[-1]][origin][1])
+            if callback is None:
+                # "?a: b": the value stays on the stack and only the top state
+                # changes; a chain of them (an operand climbing the precedence
+                # levels) depends on the state below, the top one and the
+                # token alone: it is looked up once, then remembered
+                key = (state_stack[-2], state_stack[-1], ttype)
+                top = chains.get(key)
+                if top is None:
+                    top = chains[key] = _chain_end(states, key)
+                state_stack[-1] = top
                 continue
             if size:
                 children = value_stack[-size:]
@@ -413,6 +422,17 @@ def _drive(tokens, tables, err, lark_names):
             if new_state == end_state and ttype == "$END":
                 return value_stack[-1]
     raise err("unexpected end of input", 1, 1, Incomplete)
+
+
+def _chain_end(states, key):
+    """The top state after the pass-through reductions that ``key`` (state
+    below, top state, token) starts."""
+    below, top, ttype = key
+    while True:
+        action = states[top].get(ttype)
+        if action is None or action[0] or action[1][2] is not None:
+            return top
+        top = states[below][action[1][1]][1]
 
 
 def _syntax_error(tok, actions, err, lark_names):

@@ -17,48 +17,79 @@ STORE = ast.Store()
 
 def at(py, n):
     """``py`` placed at Script node ``n`` (its line, its column)."""
-    py.lineno = py.end_lineno = n.line
-    py.col_offset = c = max(0, n.col - 1)
-    py.end_col_offset = c + 1
+    c = n.col - 1
+    if c < 0:
+        c = 0
+    d = py.__dict__                # (a node's attributes live there: twice as fast)
+    d["lineno"] = d["end_lineno"] = n.line
+    d["col_offset"] = c
+    d["end_col_offset"] = c + 1
     return py
 
 
+# (nodes are built with positional arguments: faster than keywords)
 def name(ident, ctx=None):
-    return ast.Name(id=ident, ctx=ctx or LOAD)
+    return ast.Name(ident, ctx or LOAD)
 
 
 def store(ident):
-    return ast.Name(id=ident, ctx=STORE)
+    return ast.Name(ident, STORE)
 
 
 def const(v):
-    return ast.Constant(value=v)
+    return ast.Constant(v)
 
 
 def call(fn, args, n=None):
-    c = ast.Call(func=ast.Name(id=fn, ctx=LOAD), args=args, keywords=[])
-    return at(c, n) if n is not None else c
+    if n is None:
+        return ast.Call(ast.Name(fn, LOAD), args, [])
+    return at(ast.Call(at(ast.Name(fn, LOAD), n), args, []), n)
+
+
+def spread(py, n):
+    """``py`` at ``n``, and every node below it that has no position yet
+    (for small nodes built here, not for whole statements)."""
+    at(py, n)
+    fix_locations(py)
+    return py
+
+
+def place(py, line, col_offset):
+    """``py`` at a Python position (line, 0-based column)."""
+    d = py.__dict__
+    d["lineno"] = d["end_lineno"] = line
+    d["col_offset"] = col_offset
+    d["end_col_offset"] = col_offset + 1
+    return py
 
 
 def sub(value, index, n=None):
     """``value[index]`` (``index`` a node or a constant)."""
-    s = ast.Subscript(value=value, slice=index if isinstance(index, ast.AST)
-                      else ast.Constant(value=index), ctx=LOAD)
-    return at(s, n) if n is not None else s
+    if n is None:
+        return ast.Subscript(value, index if isinstance(index, ast.AST)
+                             else ast.Constant(index), LOAD)
+    return at(ast.Subscript(value, index if isinstance(index, ast.AST)
+                            else at(ast.Constant(index), n), LOAD), n)
 
 
-def bool_to_real(test):
-    return ast.IfExp(test=test, body=ast.Constant(value=1.0), orelse=ast.Constant(value=0.0))
+def bool_to_real(test, n):
+    """``1.0 if test else 0.0`` at ``n``."""
+    return at(ast.IfExp(test, at(ast.Constant(1.0), n), at(ast.Constant(0.0), n)), n)
 
 
-def function(fname, params, body):
-    """``def fname(params): body`` (no defaults, no decorators)."""
-    return ast.FunctionDef(
+def function(fname, params, body, n=None):
+    """``def fname(params): body`` (no defaults, no decorators), at ``n``."""
+    args = [ast.arg(arg=p) for p in params]
+    fn = ast.FunctionDef(
         name=fname,
-        args=ast.arguments(posonlyargs=[], args=[ast.arg(arg=p) for p in params],
-                           vararg=None, kwonlyargs=[], kw_defaults=[], kwarg=None,
-                           defaults=[]),
+        args=ast.arguments(posonlyargs=[], args=args, vararg=None, kwonlyargs=[],
+                           kw_defaults=[], kwarg=None, defaults=[]),
         body=body, decorator_list=[], returns=None)
+    if n is not None:
+        for a in args:
+            at(a, n)
+        at(fn, n)
+    return fn
 
 
 #: Fields that never hold a node that needs a position (names, operators,

@@ -35,7 +35,7 @@ import ast
 
 from . import names
 from . import nodes as N
-from .pyast import function as _function
+from .pyast import function as _function, place, spread
 
 TOP_CHUNK = 64                   # top-level statements per part of a straight top level
 PC = names.helper("pc")          # the block being run (a Python local of _S_unit)
@@ -118,11 +118,11 @@ class Lowering:
         return len(self.blocks) - 1
 
     def _jump(self, block, n):
-        return [_loc(ast.Assign(targets=[_name(PC, True)], value=ast.Constant(block)), n),
+        return [spread(ast.Assign(targets=[_name(PC, True)], value=ast.Constant(block)), n),
                 _loc(ast.Continue(), n)]
 
     def _arm(self, n):
-        call = ast.Call(func=_name(names.helper("arm")), args=[], keywords=[])
+        call = ast.Call(func=_loc(_name(names.helper("arm")), n), args=[], keywords=[])
         return _loc(ast.Expr(value=_loc(call, n)), n)
 
     def _needs(self, s):
@@ -149,9 +149,10 @@ class Lowering:
             stmts, self.blocks[0], self.count = self.blocks[0], [], 0
             name = names.helper(f"top{len(self.parts)}")
             glob = sorted(self.scope.assigned_globals)
-            fn = _function(name, [], ([ast.Global(names=glob)] if glob else []) + stmts)
-            fn.lineno, fn.col_offset = stmts[0].lineno, stmts[0].col_offset
-            self.parts.append((name, fn.lineno, fn.col_offset))
+            line, col = stmts[0].lineno, stmts[0].col_offset
+            head = [place(ast.Global(names=glob), line, col)] if glob else []
+            fn = place(_function(name, [], head + stmts), line, col)
+            self.parts.append((name, line, col))
             self.sink([fn])
 
     def _lower(self, s):
@@ -167,7 +168,7 @@ class Lowering:
             call = ast.Call(func=_name(names.helper("play")),
                             args=[_name(K), ast.Constant(after), _name(names.script(s.name))] + args,
                             keywords=[])
-            self.emit([_loc(ast.Return(value=_loc(call, s)), s)])
+            self.emit([spread(ast.Return(value=call), s)])
             self.cur = after
             self.emit([self._arm(s)])          # the budget restarts on resuming
         elif t is N.Block:
@@ -229,26 +230,20 @@ class Lowering:
     def function(self, glob, at):
         """The ``_S_unit(_S_K, _S_pc)`` FunctionDef; ``glob`` the globals it
         assigns."""
-        head = [ast.Global(names=glob)] if glob else []
+        head = [_loc(ast.Global(names=glob), at)] if glob else []
         for name, line, col in self.parts:     # stubs: the compiler grafts the parts in
-            stub = _function(name, [], [ast.Pass()])
-            run = ast.Expr(value=ast.Call(func=_name(name), args=[], keywords=[]))
-            for x in (stub, run):
-                x.lineno, x.col_offset = line, col
-            head += [stub, run]
+            stub = _function(name, [], [place(ast.Pass(), line, col)])
+            run = ast.Expr(value=place(ast.Call(func=place(_name(name), line, col), args=[],
+                                                keywords=[]), line, col))
+            head += [place(stub, line, col), place(run, line, col)]
         if self.plays == 0:
-            body = head + (self.blocks[0] or ([] if self.parts else [ast.Pass()]))
+            body = head + (self.blocks[0] or ([] if self.parts else [_loc(ast.Pass(), at)]))
         else:
-            self.emit([ast.Return(value=ast.Constant(None))])
-            loop = ast.While(test=ast.Constant(True),
-                             body=self._dispatch(0, len(self.blocks)), orelse=[])
+            self.emit([spread(ast.Return(value=ast.Constant(None)), at)])
+            loop = _loc(ast.While(test=_loc(ast.Constant(True), at),
+                                  body=self._dispatch(0, len(self.blocks)), orelse=[]), at)
             body = head + [loop]
-        fn = ast.FunctionDef(name=names.UNIT, args=ast.arguments(
-            posonlyargs=[], args=[ast.arg(arg=K), ast.arg(arg=PC)], vararg=None,
-            kwonlyargs=[],
-            kw_defaults=[], kwarg=None, defaults=[]), body=body, decorator_list=[],
-            returns=None)
-        return _loc(fn, at)
+        return _function(names.UNIT, [K, PC], body, at)
 
     def _dispatch(self, lo, hi):
         """Blocks lo..hi-1 as a balanced tree of ``if _S_pc < mid`` tests
@@ -260,4 +255,7 @@ class Lowering:
         node = ast.If(test=test, body=self._dispatch(lo, mid),
                       orelse=self._dispatch(mid, hi))
         home = next((h for h in self.homes[lo:hi] if h is not None and h.line), None)
-        return [_loc(node, home) if home is not None else node]
+        if home is not None:
+            spread(node.test, home)
+            _loc(node, home)
+        return [node]
