@@ -15,7 +15,10 @@ runaway guard on) and in hand-written Python, and their ratio:
   * array element reads and writes in a loop of 10^5 iterations, against the
     same loop on a Python list; Script's numbers are doubles, so Python indexes
     with int(j) (target <= 1.5x; the ratio to an int counter is printed too)
-and the parse + compile time of a generated 10,000-line program (target < 1 s).
+and the parse + compile rate of a generated 10,000-line program (target at
+least 20,000 lines per second) and the memory compiling it costs, the peak
+over its syntax tree per statement, measured with tracemalloc (target at most
+1 KB per statement; the syntax tree's own bytes per statement are printed too).
 """
 
 from __future__ import annotations
@@ -290,8 +293,59 @@ def main():
         Runtime(out=lambda s: None).compile(src, "gen.s")
 
     t = best(parse_compile, 3)
-    flag = "ok" if t < 1.0 else "OVER"
-    print(f"parse + compile of {nlines} lines: {t * 1e3:.0f} ms (target < 1000 ms)  {flag}")
+    rate = nlines / t
+    flag = "ok" if rate >= 20000 else "OVER"
+    print(f"parse + compile of {nlines} lines: {t * 1e3:.0f} ms, {rate:,.0f} lines/s "
+          f"(target >= 20,000 lines/s)  {flag}")
+    tree, peak, statements = compile_memory(src)
+    flag = "ok" if peak / statements <= 1024 else "OVER"
+    print(f"compile memory: {peak / statements:.0f} bytes/stmt peak over the syntax tree "
+          f"(target <= 1024)  {flag}; the syntax tree {tree / statements:.0f} bytes/stmt "
+          f"({statements} statements)")
+
+
+def count_statements(items):
+    """Statements and declarations of a parsed unit (blocks not counted)."""
+    from script_addon.lang import nodes as N
+    n, stack = 0, list(items)
+    while stack:
+        s = stack.pop()
+        t = type(s)
+        if t is N.ProcDef:
+            n += len(s.locals)
+            stack.append(s.body)
+        elif t is N.Block:
+            stack.extend(s.body)
+        else:
+            n += 1
+            if t is N.If:
+                stack.append(s.then)
+                if s.orelse is not None:
+                    stack.append(s.orelse)
+            elif t in (N.While, N.For, N.On):
+                stack.append(s.body)
+    return n
+
+
+def compile_memory(src):
+    """(syntax tree bytes, compile peak bytes over it, statements), by tracemalloc."""
+    import gc
+    import tracemalloc
+    from script_addon.lang.parser import parse
+    rt = Runtime(out=lambda s: None)
+    gc.collect()
+    tracemalloc.start()
+    try:
+        base = tracemalloc.get_traced_memory()[0]
+        items = parse(src, "gen.s")
+        tree = tracemalloc.get_traced_memory()[0] - base
+        tracemalloc.reset_peak()
+        start = tracemalloc.get_traced_memory()[0]
+        rt.compiler.compile_unit(items, "gen.s", src.split("\n"))
+        peak = tracemalloc.get_traced_memory()[1] - start
+    finally:
+        tracemalloc.stop()
+    return tree, peak, count_statements(items)
 
 
 if __name__ == "__main__":

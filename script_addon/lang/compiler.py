@@ -90,7 +90,7 @@ class Compiler:
         top = Scope("top")
         straight = not any(has_play(i) for i in items if type(i) is not N.ProcDef)
         # the top level (lang/toplevel.py); a straight one is compiled in parts
-        lowering = Lowering(gen, top, batches.add if straight else None)
+        lowering = Lowering(gen, top, batches.add_part if straight else None)
         for item in items:
             t = type(item)
             if t is N.ProcDef:
@@ -123,13 +123,24 @@ class _Batches:
 
     def __init__(self, filename):
         self.filename = filename
-        self.pending = []
+        self.pending = []          # FunctionDefs not compiled yet
         self.size = 0
-        self.order = []            # names of the compiled functions, in order
+        self.order = []            # names of the compiled module-level functions, in order
         self.codes = {}            # name -> its real code object
+        self.parts = False         # has a part of the top level (nested in _S_unit) come?
         self.failed = None         # the first SyntaxError of a batch
 
     def add(self, fns):
+        """Module-level functions (f_NAME, _S_act_NAME, _S_new_NAME)."""
+        self._add(fns)
+        self.order.extend(f.name for f in fns)
+
+    def add_part(self, fns):
+        """A part of a straight top level: nested in _S_unit, not in the namespace."""
+        self.parts = True
+        self._add(fns)
+
+    def _add(self, fns):
         self.pending.extend(fns)
         self.size += sum(len(f.body) for f in fns)
         if self.size >= BATCH_STATEMENTS:
@@ -149,7 +160,7 @@ class _Batches:
 
     def _flush(self):
         fns, self.pending, self.size = self.pending, [], 0
-        if self.failed is not None:
+        if self.failed is not None or not fns:
             return
         try:
             code = self._compile(fns)
@@ -159,22 +170,18 @@ class _Batches:
         for c in code.co_consts:
             if isinstance(c, CodeType):
                 self.codes[c.co_name] = c
-        self.order.extend(f.name for f in fns)
 
     def finish(self, unit_fn):
-        if self.order:
-            self._flush()
-            stubs = []
-            for name in self.order:
-                line, col = unit_fn.lineno, unit_fn.col_offset
-                stubs.append(place(function(name, [], [place(ast.Pass(), line, col)]),
-                                   line, col))
-            code = self._compile(stubs + self.pending + [unit_fn])
-        else:
-            code = self._compile(self.pending + [unit_fn])
+        """The unit's one code object, ``_S_unit`` being ``unit_fn``."""
+        if not self.codes and not self.parts and self.failed is None:
+            return self._compile(self.pending + [unit_fn])     # a small unit: at once
+        self._flush()
         if self.failed is not None:
             raise self.failed
-        return _graft(code, self.codes) if self.codes else code
+        line, col = unit_fn.lineno, unit_fn.col_offset
+        stubs = [place(function(name, [], [place(ast.Pass(), line, col)]), line, col)
+                 for name in self.order]
+        return _graft(self._compile(stubs + [unit_fn]), self.codes)
 
 
 def _graft(code, real):

@@ -19,7 +19,10 @@ from ..errors import ScriptSyntaxError, line_of
 from . import nodes as N
 
 GRAMMAR_FILE = os.path.join(os.path.dirname(__file__), "script.lark")
-MAX_SOURCE = 1024 * 1024       # characters in one program unit (compiling costs memory)
+#: Characters in one program unit: 8 MiB. Parsing keeps about 0.8 KB of syntax
+#: tree per statement and compiling about 0.5 KB more (functions are compiled
+#: in batches; docs/language.md "Size limits", benchmarks/lang.py).
+MAX_SOURCE = 8 * 1024 * 1024
 _ESCAPES = {"n": "\n", "t": "\t", '"': '"', "\\": "\\", "r": "\r", "0": "\0",
             "a": "\a", "b": "\b", "f": "\f", "v": "\v", "'": "'"}
 
