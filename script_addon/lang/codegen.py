@@ -4,11 +4,13 @@ The second stage of compiling a unit, after the checking pass
 (:mod:`.checker`) has declared its names: :class:`CodeGen` emits one Python
 function per Script function (``def f_NAME``), two per script (its
 activation ``_S_act_NAME(_I)``, which unpacks the instance's memory into
-Python locals, runs the body and packs it back with ``t + 1``, and
+Python locals, runs the body and stores back, in place, the slots it
+assigns and ``t + 1``, and
 ``_S_new_NAME(args)``, which builds a new instance's memory), and the
 statements of the top level (which :mod:`.toplevel` arranges into
 ``_S_unit``). Statements are dispatched by node type through the table
-``STATEMENTS``; expressions are :mod:`.exprgen`'s, the data side
+``STATEMENTS`` (a script's activation frame around its body is
+:mod:`.activation`'s); expressions are :mod:`.exprgen`'s, the data side
 (vectors, arrays, places, built-in calls) :mod:`.data`'s. It asks the
 checker about every name and type, spells generated names through
 :mod:`.names`, and never touches the session's symbols itself.
@@ -22,6 +24,7 @@ from dataclasses import dataclass
 
 from . import names
 from . import nodes as N
+from .activation import activation_frame
 from .data import DataCompiler
 from .exprgen import ExprGen
 from .pyast import LOAD, STORE, at, call, const, function, spread
@@ -110,17 +113,8 @@ class CodeGen(ExprGen, DataCompiler):
         slots = [names.var(n) for n in pnames + lnames + ["t"]] + \
                 [f"{memory}{i}" for i in range(scope.on_count)]
         t_index = len(pnames) + len(lnames)
-        instance = ast.Name(id=names.INSTANCE, ctx=LOAD)
-        unpack = ast.Assign(
-            targets=[ast.Tuple(elts=[ast.Name(id=s, ctx=STORE) for s in slots], ctx=STORE)],
-            value=ast.Attribute(value=instance, attr="m", ctx=LOAD))
-        pack_elts = [ast.Name(id=s, ctx=LOAD) for s in slots]
-        pack_elts[t_index] = ast.BinOp(left=ast.Name(id=names.var("t"), ctx=LOAD),
-                                       op=ast.Add(), right=const(1.0))
-        pack = ast.Assign(targets=[ast.Attribute(value=ast.Name(id=names.INSTANCE, ctx=LOAD),
-                                                 attr="m", ctx=STORE)],
-                          value=ast.List(elts=pack_elts, ctx=LOAD))
-        body = [spread(unpack, p)] + act_body + [spread(pack, p)]
+        unpack, pack = activation_frame(slots, t_index, act_body)     # lang/activation.py
+        body = [spread(x, p) for x in unpack] + act_body + [spread(x, p) for x in pack]
         if scope.assigned_globals:
             body.insert(0, at(ast.Global(names=sorted(scope.assigned_globals)), p))
         act = function(names.activation(p.name), [names.INSTANCE], body, p)
