@@ -18,7 +18,8 @@ runaway guard on) and in hand-written Python, and their ratio:
     same loop on a Python list; Script's numbers are doubles, so Python indexes
     with int(j) (target <= 1.5x; the ratio to an int counter is printed too)
 and the parse + compile rate of a generated 10,000-line program (target at
-least 20,000 lines per second) and the memory compiling it costs, the peak
+least 20,000 lines per second of this process's CPU time; the wall time is
+printed too) and the memory compiling it costs, the peak
 over its syntax tree per statement, measured with tracemalloc (target at most
 1 KB per statement; the syntax tree's own bytes per statement are printed too).
 """
@@ -295,15 +296,29 @@ def main():
         Runtime(out=lambda s: None).compile(src, "gen.s")
 
     t = best(parse_compile, 3)
-    rate = nlines / t
+    cpu = best_cpu(parse_compile, 3)
+    rate = nlines / cpu
     flag = "ok" if rate >= 20000 else "OVER"
-    print(f"parse + compile of {nlines} lines: {t * 1e3:.0f} ms, {rate:,.0f} lines/s "
-          f"(target >= 20,000 lines/s)  {flag}")
+    print(f"parse + compile of {nlines} lines: {cpu * 1e3:.0f} ms CPU ({t * 1e3:.0f} ms wall), "
+          f"{rate:,.0f} lines/s of CPU time (target >= 20,000 lines/s)  {flag}")
     tree, peak, statements = compile_memory(src)
     flag = "ok" if peak / statements <= 1024 else "OVER"
     print(f"compile memory: {peak / statements:.0f} bytes/stmt peak over the syntax tree "
           f"(target <= 1024)  {flag}; the syntax tree {tree / statements:.0f} bytes/stmt "
           f"({statements} statements)")
+
+
+def best_cpu(fn, repeat):
+    """The shortest CPU time of this process over ``repeat`` runs of ``fn()``:
+    compiling is one thread's work, and on a shared machine the wall clock
+    also counts the other processes' turns."""
+    import time
+    times = []
+    for _ in range(repeat):
+        t0 = time.process_time()
+        fn()
+        times.append(time.process_time() - t0)
+    return min(times)
 
 
 def count_statements(items):

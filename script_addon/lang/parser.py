@@ -350,11 +350,19 @@ def _tokens(text, tables, err):
             raise err(f"unexpected character {text[pos]!r}", line, col)
         kind = m.lastgroup
         end = m.end()
-        if kind == "line_comment":
-            pass
+        if kind == "op":                  # the common kinds first
+            value = m[kind]
+            yield Tok(ops[value], value, line, end - len(value) - line_start + 1)
+        elif kind == "NAME":
+            value = intern(m[kind])       # one string per name, not per use
+            yield Tok(keywords.get(value, "NAME"), value, line,
+                      end - len(value) - line_start + 1)
         elif kind == "nl":
             line += 1
             line_start = end
+        elif kind == "NUMBER" or kind == "STRING":
+            value = m[kind]
+            yield Tok(kind, value, line, end - len(value) - line_start + 1)
         elif kind == "comment":
             start = m.start(kind)
             close = text.find("*/", end)
@@ -365,19 +373,7 @@ def _tokens(text, tables, err):
             if nls:
                 line += nls
                 line_start = text.rfind("\n", start, end) + 1
-        else:
-            value = m[kind]
-            pos = end - len(value)
-            if kind == "op":
-                ttype = ops[value]
-                value = intern(value)
-            elif kind == "NAME":
-                ttype = keywords.get(value, "NAME")
-                value = intern(value)     # one string per name, not per use
-            else:
-                ttype = kind
-            yield Tok(ttype, value, line, pos - line_start + 1)
-        pos = end
+        pos = end                         # (a line comment: nothing to do)
     yield Tok("$END", "", line, pos - line_start + 1)
 
 
