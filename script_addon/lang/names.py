@@ -12,9 +12,10 @@ apart and away from Python's own names:
 ``_S_NAME``    the runtime's helpers (``_S_num``, ``_S_play`` ...) and the
                compiler's own names: ``_S_act_NAME`` / ``_S_new_NAME`` (a
                script's activation and creation), ``_S_unit`` (the top
-               level), ``_S_onN`` (an ``on`` flag), ``_S_cN`` (a temporary
-               of a long chain), ``_S_tN`` (an operand of vector arithmetic
-               or an array store, evaluated once)
+               level; ``_S_topN``: its parts, nested in it), ``_S_onN`` (an
+               ``on`` flag), ``_S_cN`` (a temporary of a long chain),
+               ``_S_tN`` (an operand of vector arithmetic or an array
+               store, evaluated once)
 ``_I``         the running instance, inside an activation (``_S_m``: its
                memory list, unpacked into locals and stored back in place)
 =============  ==========================================================
