@@ -1,6 +1,6 @@
 """The shape of a script's activation function around its compiled body.
 
-One activation (``_S_act_NAME(_I)``, lang/compiler.py) unpacks the running
+One activation (``_S_act_NAME(_I)``, lang/codegen.py) unpacks the running
 instance's memory list into Python locals, runs the body, and stores back, in
 place, only the slots the body assigns and ``t`` advanced by one::
 

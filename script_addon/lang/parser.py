@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import os
 import re
+from sys import intern
 
 from lark import Lark, Token, Transformer
 
@@ -18,7 +19,10 @@ from ..errors import ScriptSyntaxError, line_of
 from . import nodes as N
 
 GRAMMAR_FILE = os.path.join(os.path.dirname(__file__), "script.lark")
-MAX_SOURCE = 1024 * 1024       # characters in one program unit (compiling costs memory)
+#: Characters in one program unit: 8 MiB. Parsing keeps about 0.8 KB of syntax
+#: tree per statement and compiling about 0.5 KB more (functions are compiled
+#: in batches; docs/language.md "Size limits", benchmarks/lang.py).
+MAX_SOURCE = 8 * 1024 * 1024
 _ESCAPES = {"n": "\n", "t": "\t", '"': '"', "\\": "\\", "r": "\r", "0": "\0",
             "a": "\a", "b": "\b", "f": "\f", "v": "\v", "'": "'"}
 
@@ -268,16 +272,17 @@ class Tok:
 _OPERATORS = ["||", "&&", "==", "!=", ">=", "<=", "++", "--", "+=", "-=", "*=", "/=",
               "%=", "^=", ">", "<", "+", "-", "*", "/", "%", "^", "!", "=", ",", ";",
               "(", ")", "{", "}", "[", "]", "."]
-_TOKEN_RE = re.compile(r"""
-    (?P<ws>[ \t\f\r]+)
-  | (?P<nl>\n)
+# the blanks before a token are part of its match (one match per token)
+_BLANKS = re.compile(r"[ \t\f\r]*")
+_TOKEN_RE = re.compile(r"""[ \t\f\r]*(?:
+    (?P<nl>\n)
   | (?P<comment>/\*)
   | (?P<line_comment>//[^\n]*)
   | (?P<NUMBER>(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+]?\d+)?)
   | (?P<NAME>[A-Za-z_][A-Za-z0-9_]*)
   | (?P<STRING>"(?:[^"\\\n]|\\.)*")
   | (?P<op>""" + "|".join(re.escape(o) for o in _OPERATORS) + r""")
-""", re.VERBOSE)
+)""", re.VERBOSE)
 
 
 class _Tables:
@@ -302,6 +307,9 @@ class _Tables:
         table = inner.parse_table
         rules = {}
         for rule, cb in inner.callbacks.items():
+            if rule.options.expand1 and not rule.alias and len(rule.expansion) == 1 \
+                    and not rule.expansion[0].is_term:
+                cb = None         # "?a: b": b's value is a's, no call (most reductions)
             rules[rule] = (len(rule.expansion), str(rule.origin.name), cb)
         # plain-str keys and precomputed reductions: the driver's hot loop
         # then does no lark object comparisons
@@ -312,6 +320,7 @@ class _Tables:
         self.start = table.start_states["start"]
         self.end = table.end_states["start"]
         self.terminal_names = {t.name for t in lk.terminals}
+        self.chains = {}         # (below, top, token) -> top after pass-throughs
 
 
 _TABLES = None
@@ -332,42 +341,46 @@ def _tokens(text, tables, err):
     while pos < n:
         m = match(text, pos)
         if m is None:
+            pos = _BLANKS.match(text, pos).end()
+            if pos == n:
+                break
             col = pos - line_start + 1
             if text[pos] == '"':
                 raise err("unterminated string", line, col)
             raise err(f"unexpected character {text[pos]!r}", line, col)
         kind = m.lastgroup
         end = m.end()
-        if kind == "ws" or kind == "line_comment":
-            pass
+        if kind == "op":                  # the common kinds first
+            value = m[kind]
+            yield Tok(ops[value], value, line, end - len(value) - line_start + 1)
+        elif kind == "NAME":
+            value = intern(m[kind])       # one string per name, not per use
+            yield Tok(keywords.get(value, "NAME"), value, line,
+                      end - len(value) - line_start + 1)
         elif kind == "nl":
             line += 1
             line_start = end
+        elif kind == "NUMBER" or kind == "STRING":
+            value = m[kind]
+            yield Tok(kind, value, line, end - len(value) - line_start + 1)
         elif kind == "comment":
+            start = m.start(kind)
             close = text.find("*/", end)
             if close < 0:
-                raise err("unterminated comment", line, pos - line_start + 1, Incomplete)
+                raise err("unterminated comment", line, start - line_start + 1, Incomplete)
             end = close + 2
-            nls = text.count("\n", pos, end)
+            nls = text.count("\n", start, end)
             if nls:
                 line += nls
-                line_start = text.rfind("\n", pos, end) + 1
-        else:
-            value = m.group()
-            if kind == "op":
-                ttype = ops[value]
-            elif kind == "NAME":
-                ttype = keywords.get(value, "NAME")
-            else:
-                ttype = kind
-            yield Tok(ttype, value, line, pos - line_start + 1)
-        pos = end
+                line_start = text.rfind("\n", start, end) + 1
+        pos = end                         # (a line comment: nothing to do)
     yield Tok("$END", "", line, pos - line_start + 1)
 
 
 def _drive(tokens, tables, err, lark_names):
     """The LALR(1) loop over lark's parse table, calling the builder's callbacks."""
     states = tables.states
+    chains = tables.chains
     state_stack = [tables.start]
     value_stack = []
     end_state = tables.end
@@ -385,6 +398,17 @@ def _drive(tokens, tables, err, lark_names):
                 push_value(tok)
                 break
             size, origin, callback = arg
+            if callback is None:
+                # "?a: b": the value stays on the stack and only the top state
+                # changes; a chain of them (an operand climbing the precedence
+                # levels) depends on the state below, the top one and the
+                # token alone: it is looked up once, then remembered
+                key = (state_stack[-2], state_stack[-1], ttype)
+                top = chains.get(key)
+                if top is None:
+                    top = chains[key] = _chain_end(states, key)
+                state_stack[-1] = top
+                continue
             if size:
                 children = value_stack[-size:]
                 del state_stack[-size:]
@@ -397,6 +421,17 @@ def _drive(tokens, tables, err, lark_names):
             if new_state == end_state and ttype == "$END":
                 return value_stack[-1]
     raise err("unexpected end of input", 1, 1, Incomplete)
+
+
+def _chain_end(states, key):
+    """The top state after the pass-through reductions that ``key`` (state
+    below, top state, token) starts."""
+    below, top, ttype = key
+    while True:
+        action = states[top].get(ttype)
+        if action is None or action[0] or action[1][2] is not None:
+            return top
+        top = states[below][action[1][1]][1]
 
 
 def _syntax_error(tok, actions, err, lark_names):
