@@ -64,3 +64,23 @@ def test_an_earlier_sigalrm_handler_still_runs_when_we_are_idle():
     finally:
         W._Alarm.previous = old_prev
     assert seen == [signal.SIGALRM]
+
+
+def test_the_unraisable_hook_never_calls_itself(monkeypatch):
+    """Another hook keeper (pytest does this per test) may put our hook back
+    after the guard was uninstalled; installing again must not keep our own
+    hook as 'the one before ours' (that recursed without end)."""
+    import sys
+    seen = []
+    monkeypatch.setattr(sys, "__unraisablehook__", lambda u: seen.append(u))
+    W.restore_signal()
+    monkeypatch.setattr(W._Alarm, "hook", None)
+    monkeypatch.setattr(sys, "unraisablehook", W._quiet_unraisable)
+    W._Alarm.install()
+    try:
+        assert W._Alarm.hook is not W._quiet_unraisable
+        unraisable = type("U", (), {"exc_value": ValueError("x")})()
+        sys.unraisablehook(unraisable)
+        assert seen == [unraisable]
+    finally:
+        W.restore_signal()

@@ -55,9 +55,9 @@ class _Alarm:
         if not cls.installed:
             cls.previous = signal.signal(signal.SIGALRM, cls.handler)
             cls.installed = True
-            if cls.hook is None:
+            if cls.hook is None and sys.unraisablehook is not _quiet_unraisable:
                 cls.hook = sys.unraisablehook
-                sys.unraisablehook = _quiet_unraisable
+            sys.unraisablehook = _quiet_unraisable
 
     @classmethod
     def uninstall(cls):
@@ -146,7 +146,9 @@ def _quiet_unraisable(unraisable):
     """A timeout dropped by Python (in a gc callback) is raised again: say nothing."""
     if isinstance(unraisable.exc_value, _Timeout):
         return
-    hook = _Alarm.hook or sys.__unraisablehook__
+    hook = _Alarm.hook
+    if hook is None or hook is _quiet_unraisable:
+        hook = sys.__unraisablehook__
     hook(unraisable)
 
 
