@@ -15,6 +15,10 @@ runaway guard on) and in hand-written Python, and their ratio:
   * array element reads and writes in a loop of 10^5 iterations, against the
     same loop on a Python list; Script's numbers are doubles, so Python indexes
     with int(j) (target <= 1.5x; the ratio to an int counter is printed too)
+  * string built-ins (strcat, substr, sprintf) in a loop of 10^5, short and
+    long (kept by the memory budget) results, and 10^4 calls of a function
+    with a local array of 100 elements, against the same in Python (no
+    target: the memory budget's cost, compared before and after a change)
 and the parse + compile time of a generated 10,000-line program (target < 1 s).
 """
 
@@ -193,6 +197,57 @@ def arrloop_int_py(n, buf):
     return s
 
 
+STRLOCAL_S = """
+function strloop(real n) real k; string s; {
+    for (k = 0; k < n; k++)
+        s = strcat(substr("abcdef", 1, 3), sprintf("%g", k));
+    return strlen(s);
+}
+function longloop(real n) real k; string s; {
+    for (k = 0; k < n; k++)
+        s = sprintf("%300s%g", "x", k);
+    return strlen(s);
+}
+function cell(real n) real a[100]; {
+    a[5] = n;
+    return a[5];
+}
+function localloop(real n) real k, s; {
+    s = 0;
+    for (k = 0; k < n; k++) s = s + cell(k);
+    return s;
+}
+"""
+
+
+def strloop_py(n):
+    k = 0.0
+    while k < n:
+        s = "".join(("abcdef"[1:4], "%g" % k))
+        k += 1.0
+    return float(len(s))
+
+
+def longloop_py(n):
+    k = 0.0
+    while k < n:
+        s = "%300s%g" % ("x", k)
+        k += 1.0
+    return float(len(s))
+
+
+def localloop_py(n):
+    def cell(x):
+        a = dict.fromkeys([float(i) for i in range(100)], 0.0)
+        a[5.0] = x
+        return a[5.0]
+    s = k = 0.0
+    while k < n:
+        s = s + cell(k)
+        k += 1.0
+    return s
+
+
 def generated_program(lines=10000):
     out = ["real a, b, c; track px;"]
     n = 1
@@ -273,6 +328,15 @@ def main():
     rows.append(("array element loop 10^5", t_s, t_p, 1.5))
     t_i = best(lambda: arrloop_int_py(100.0, [0.0] * 1000))
     rows.append(("  (same, Python with an int counter)", t_s, t_i, None))
+
+    sr = Runtime(out=lambda s: None)
+    sr.run_source(STRLOCAL_S, "strings.s")
+    for name, fn, py, n in (("string built-ins loop 10^5", "strloop", strloop_py, 1e5),
+                            ("  long strings (counted) 10^5", "longloop", longloop_py, 1e5),
+                            ("local array calls 10^4", "localloop", localloop_py, 1e4)):
+        f = sr.G["f_" + fn]
+        assert f(100.0) == py(100.0)
+        rows.append((name, best(lambda: sr.call_guarded(f, n)), best(lambda: py(n)), None))
 
     print(f"{'workload':34s} {'Script':>9s} {'Python':>9s} {'ratio':>7s} {'target':>7s}")
     for name, ts, tp, target in rows:

@@ -45,8 +45,9 @@ class ScriptAnimPreferences(AddonPreferences):
                                         "of a program) may run before it is stopped",
         default=10.0, min=0.1, max=3600.0, subtype="TIME_ABSOLUTE", unit="TIME_ABSOLUTE")
     memory: IntProperty(
-        name="Memory Budget", description="Mebibytes a program's tracks, events, objects "
-                                          "and display lines may hold (0: no limit); "
+        name="Memory Budget", description="Mebibytes a program's tracks, events, objects, "
+                                          "arrays, strings and display lines may hold "
+                                          "(0: no limit); "
                                           "a program past it stops with an error",
         default=1024, min=0, max=1 << 20)
     trusted: BoolProperty(

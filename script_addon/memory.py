@@ -2,11 +2,21 @@
 
 A Script program can only grow memory through a few things: the marks of its
 tracks, the instances of its event trees, the nodes of its object world, the
-lines on its display's screen and the output it keeps (Blender's log). Each
-of those places tells the session's :class:`Budget` how many bytes it holds
-(``hold(key, nbytes, what)``, an estimate per item, not a measurement), and
-the budget refuses, with a Script error at the call that asked for more, once
-the total would pass its limit. No process limit is set, so exceeding the
+lines on its display's screen, the output it keeps (Blender's log), its
+arrays and its strings. Each of those places tells the session's
+:class:`Budget` how many bytes it holds (``hold(key, nbytes, what)``, an
+estimate per item, not a measurement), and the budget refuses, with a Script
+error at the call that asked for more, once the total would pass its limit.
+
+What has no owner to say when it is given back (a function's or a script's
+local array, a string a built-in made, a message) is ``keep(obj, nbytes,
+what)``: it counts while anything still refers to ``obj``. The budget holds
+it in a table and sweeps the table (CPython's reference count: an object only
+the table refers to is dead) when what it counts would pass the limit and
+whenever what was kept since the last sweep reaches what survived it, so the
+sweeps cost a constant per kept object. Strings shorter than
+:data:`STRING_MIN` characters are not kept: the element or slot that holds
+one is counted already. No process limit is set, so exceeding the
 budget never kills Blender: the program stops with an error, and Blender goes
 on.
 
@@ -20,6 +30,7 @@ or with a suffix ``K``, ``M``, ``G`` (powers of 1024); ``0`` means no limit.
 from __future__ import annotations
 
 import re
+import sys
 
 from .errors import ScriptRuntimeError
 
@@ -32,6 +43,8 @@ INSTANCE_BYTES = 256        # one script instance, plus 16 per memory slot
 NODE_BYTES = 1024           # one object node (matrices, names, events)
 SEGMENT_BYTES = 64          # one line on the display's screen
 ELEMENT_BYTES = 80          # one element of an array (a dict entry and its value)
+STRING_MIN = 256            # characters: a shorter string counts as part of its holder
+SWEEP_MIN = 4 << 20         # kept bytes between sweeps of the kept objects, at least
 
 _SIZE = re.compile(r"\s*(\d+(?:\.\d*)?)\s*([kKmMgGtT]?)(?:i?[bB])?\s*\Z")
 _UNITS = {"": 1, "k": 1 << 10, "m": 1 << 20, "g": 1 << 30, "t": 1 << 40}
@@ -62,24 +75,30 @@ class Budget:
     the display); ``start``/``stopped`` count event instances. ``what`` names
     the holder in the error: a string, or a track (its name is used)."""
 
-    def __init__(self, limit=DEFAULT_MEMORY, option="--memory"):
+    def __init__(self, limit=DEFAULT_MEMORY, hint="raise it with --memory"):
         self.limit = int(limit or 0)
-        self.option = option
+        self.hint = hint or "raise it with --memory"
         self.used = 0
         self.events = 0
         self._held = {}
+        self.kept = 0               # bytes of the kept objects (keep)
+        self._kept = {}             # id -> (object, bytes)
+        self._since = 0             # bytes kept since the last sweep
+        self._next_sweep = SWEEP_MIN
 
     def error(self, what):
         if not isinstance(what, str):
             what = f"track '{what.name}'"
         return ScriptRuntimeError(f"memory budget of {format_size(self.limit)} exceeded "
-                                  f"by {what} (raise it with {self.option})")
+                                  f"by {what} ({self.hint})")
 
     def hold(self, key, nbytes, what):
         """``key`` now holds ``nbytes`` (more or fewer than before)."""
         old = self._held.get(key, 0)
         if nbytes > old and self.limit and self.used - old + nbytes > self.limit:
-            raise self.error(what)
+            self.sweep()
+            if self.used - old + nbytes > self.limit:
+                raise self.error(what)
         self.used += nbytes - old
         self._held[key] = nbytes
 
@@ -91,7 +110,9 @@ class Budget:
     def start(self, nbytes, name):
         """A new instance of script ``name``, of ``nbytes``."""
         if self.limit and self.used + nbytes > self.limit:
-            raise self.error(f"starting script {name}")
+            self.sweep()
+            if self.used + nbytes > self.limit:
+                raise self.error(f"starting script {name}")
         self.used += nbytes
         self.events += nbytes
 
@@ -107,6 +128,56 @@ class Budget:
 
     def held(self, key) -> int:
         return self._held.get(key, 0)
+
+    def keep(self, obj, nbytes, what=None):
+        """``obj`` (``nbytes``) is new: it counts while anything refers to it
+        (``what`` None: whatever the limit, as ``set``)."""
+        kept = self._kept
+        if id(obj) in kept:
+            return obj
+        if what is not None and self.limit and self.used + nbytes > self.limit:
+            self.need(nbytes, what)
+        kept[id(obj)] = (obj, nbytes)
+        self.used += nbytes
+        self.kept += nbytes
+        self._since += nbytes
+        if self._since >= self._next_sweep:
+            self.sweep()
+        return obj
+
+    def need(self, nbytes, what):
+        """Refuse, before it is made, what would pass the limit (after a sweep)."""
+        if self.limit and self.used + nbytes > self.limit:
+            self.sweep()
+            if self.used + nbytes > self.limit:
+                raise self.error(what)
+
+    def keep_string(self, s, what):
+        """``keep`` for a string a built-in made (a short one is not counted)."""
+        if s.__class__ is str and len(s) >= STRING_MIN:
+            self.keep(s, sys.getsizeof(s), what)
+        return s
+
+    def sweep(self):
+        """Forget the kept objects nothing else refers to any more."""
+        kept = self._kept
+        dead = [k for k, (obj, _n) in kept.items() if sys.getrefcount(obj) <= _DEAD]
+        freed = 0
+        for k in dead:
+            freed += kept.pop(k)[1]
+        self.used -= freed
+        self.kept -= freed
+        self._since = 0
+        self._next_sweep = max(SWEEP_MIN, self.kept)
+
+
+def _dead_refcount():
+    """The reference count :meth:`Budget.sweep` sees of an object only its table holds."""
+    kept = {0: (object(), 0)}
+    return [sys.getrefcount(obj) for _k, (obj, _n) in kept.items()][0]
+
+
+_DEAD = _dead_refcount()
 
 
 class OutputBudget:
@@ -132,6 +203,41 @@ def array_bytes(dims) -> int:
     return n * ELEMENT_BYTES
 
 
+def dict_bytes(d) -> int:
+    """An array value (nested dicts of one shape): what ``array_bytes`` counted."""
+    n = 1
+    while d.__class__ is dict and d:
+        n *= len(d)
+        d = next(iter(d.values()))
+    return n * ELEMENT_BYTES
+
+
 def track_bytes(track) -> int:
     n = len(track)
     return n * (MARK_BYTES + 8 * max(1, track.nvalues)) if n else 0
+
+
+def strings_kept(fn, budget, name):
+    """The built-in ``fn`` (it returns strings) with its long results kept by ``budget``."""
+    keep, size = budget.keep, sys.getsizeof
+    what = f"the string {name}() made"
+
+    def call(*args):
+        s = fn(*args)
+        if s.__class__ is str and len(s) >= STRING_MIN:
+            keep(s, size(s), what)
+        return s
+    call.__name__ = name
+    return call
+
+
+def arrays_kept(make, budget):
+    """``make(dims, default)`` (a local array) counted by ``budget`` while it lives."""
+    need, keep = budget.need, budget.keep
+
+    def array(dims, default):
+        nbytes = array_bytes(dims)
+        what = f"a local array of {nbytes // ELEMENT_BYTES} elements"
+        need(nbytes, what)
+        return keep(make(dims, default), nbytes, what)
+    return array

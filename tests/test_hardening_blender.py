@@ -112,3 +112,31 @@ def test_the_memory_budget_follows_seeks(addon):
         assert rt.memory.held(id(k)) == track_bytes(k) and len(k) == frame + 1
         assert rt.memory.events == sum(events.held_bytes(r) for r in sess.roots)
         assert rt.memory.held("objects") == 0
+
+
+def test_growing_strings_and_local_arrays_stop_at_the_budget_and_blender_goes_on(addon):
+    scene = bpy.context.scene
+    sess = run("""
+        string a[1000];
+        script s() { a[t] = sprintf("%100000s", "y"); }
+        play s();
+    """, options={"memory": 1 << 20})
+    scene.frame_set(scene.frame_start + 30)
+    err = sess.error
+    assert err is not None and (err.line, err.col) == (3, 29)
+    assert "memory budget of 1 MiB exceeded by the string sprintf() made" in err.message
+    assert "Preferences > Add-ons > Script > Memory Budget" in err.message
+    text = bpy.data.texts.new("local.s")
+    text.write("""
+        script s() real a[100000]; { if (t == 0) start s(); }
+        play s();
+    """)
+    local = S.run_text(text, scene, options={"memory": 16 << 20})
+    scene.frame_set(scene.frame_start + 2)
+    assert local.error is not None and local.error.line == 2
+    assert "exceeded by a local array of 100000 elements" in local.error.message
+    ok = run('script s() real b[1000]; { b[t] = t; }\nplay s();', name="ok.s",
+             options={"memory": 16 << 20})
+    scene.frame_set(scene.frame_start + 40)          # Blender and other sessions go on
+    scene.frame_set(scene.frame_start + 5)
+    assert ok.error is None and ok.roots[0].t == 6.0

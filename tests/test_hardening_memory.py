@@ -4,6 +4,7 @@ that asked for more, and the session goes on."""
 
 import io
 import os
+import sys
 import textwrap
 
 import pytest
@@ -173,3 +174,114 @@ def test_a_string_grown_by_a_python_builtin_stops_at_its_bound(tmp_path):
     prog.write_text('string s;\ns = "ab";\nfor (;;) s = twice(s);\n')
     rc, out, err = cli(["--builtins", str(lib), str(prog)])
     assert rc == 1 and f"{prog}:3:14: error: Python built-in 'twice' returned a string" in err
+
+
+def test_a_string_that_doubles_stops_at_the_budget_on_its_line():
+    rt, _ = runtime(memory=16 * MiB)
+    err = error_of(rt, '''
+        string s;
+        s = "ab";
+        for (;;) s = strcat(s, s);
+    ''')
+    assert (err.line, err.col) == (3, 14)
+    assert "memory budget of 16 MiB exceeded by the string strcat() made" in err.message
+    rt.run_source('s = "ok";\nprint("%s", s);', "again.s")     # the session goes on
+    assert rt.memory.used < 16 * MiB
+
+
+def test_strings_kept_in_an_array_count_until_the_budget():
+    rt, _ = runtime(memory=16 * MiB)
+    err = error_of(rt, '''
+        string a[100000];
+        for (i = 0; ; i++) a[i] = sprintf("%400s%g", "x", i);
+    ''')
+    assert err.line == 2 and "exceeded by the string sprintf() made" in err.message
+    assert rt.globals["i"] > 10000                    # about 16 MiB of 450-byte strings
+
+
+def test_strings_given_back_are_budget_again():
+    rt, out = runtime()
+    rt.run_source(textwrap.dedent('''
+        string s;
+        for (i = 0; i < 50000; i++) s = strcat(sprintf("%1000s", "y"), "z");
+        print("%g", strlen(s));
+    '''), "m.s")
+    assert out == ["1001"]
+    rt.memory.sweep()
+    assert rt.memory.kept == rt.memory.used == sys.getsizeof(rt.globals["s"])
+
+
+def test_short_strings_cost_nothing_of_their_own():
+    rt, out = runtime()
+    rt.run_source('string s;\nfor (i = 0; i < 1000; i++) s = strcat("a", substr("bcd", 1, 1));\n'
+                  'print("%s", s);', "m.s")
+    assert out == ["ac"] and rt.memory.used == rt.memory.kept == 0
+
+
+def test_a_function_local_array_in_a_recursion_stops_at_its_declaration():
+    rt, _ = runtime(memory=16 * MiB)
+    err = error_of(rt, '''
+        function f(real n)
+        real a[100000];
+        {
+            a[0] = n;
+            return f(n + 1);
+        }
+        f(0);
+    ''')
+    assert (err.line, err.col) == (2, 6)
+    assert "exceeded by a local array of 100000 elements" in err.message
+    rt.run_source('print("%g", 1);', "again.s")
+
+
+def test_local_arrays_given_back_are_budget_again():
+    rt, out = runtime(memory=16 * MiB)
+    rt.run_source(textwrap.dedent('''
+        function g(real n)
+        real a[10000];
+        {
+            a[1] = n;
+            return a[1];
+        }
+        for (i = 0; i < 3000; i++) g(i);              /* 2.4 GB made, one at a time */
+        print("%g", g(i));
+    '''), "m.s")
+    assert out == ["3000"]
+    rt.memory.sweep()
+    assert rt.memory.used == 0
+
+
+def test_a_script_local_array_counts_in_each_instance():
+    rt, _ = runtime(memory=16 * MiB)
+    err = error_of(rt, '''
+        script s()
+        real a[100000];
+        {
+            if (t == 0) start s();
+        }
+        play s();
+    ''')
+    assert (err.line, err.col) == (2, 6) and err.context.startswith("in script s")
+    assert "exceeded by a local array of 100000 elements" in err.message
+
+
+def test_a_long_string_from_a_python_builtin_is_counted(tmp_path):
+    lib = tmp_path / "grow.py"
+    lib.write_text("def twice(s: str) -> str:\n    return s + s\n")
+    prog = tmp_path / "g.s"
+    prog.write_text('string s;\ns = "ab";\nfor (;;) s = twice(s);\n')
+    rc, out, err = cli(["--memory", "4M", "--builtins", str(lib), str(prog)])
+    assert rc == 1 and f"{prog}:3:14: error: memory budget of 4 MiB exceeded by the " \
+                       "string twice() made" in err
+
+
+def test_kept_objects_are_swept_by_their_references():
+    b = Budget(1000)
+    kept = [b.keep(dict.fromkeys(range(3)), 300, "x") for _ in range(3)]
+    with pytest.raises(ScriptError, match="exceeded by y"):
+        b.keep({}, 300, "y")
+    kept.pop()                                # one given back: swept on demand
+    b.keep({}, 300, "y")
+    assert b.used == b.kept == 900
+    b.keep(kept[0], 300, "again")             # kept once however often it is made
+    assert b.used == 900

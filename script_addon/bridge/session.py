@@ -50,6 +50,7 @@ LOG_LINES = 2000
 LOG_WIDTH = 4096               # longer lines (and unfinished ones) wrap: bounded log
 PROP_SESSIONS = "script_sessions"
 BUDGET_HINT = "raise it in Edit > Preferences > Add-ons > Script > Time Budget"
+MEMORY_HINT = "raise it in Edit > Preferences > Add-ons > Script > Memory Budget"
 
 SESSIONS: dict = {}            # program key -> Session
 _WATCHDOG = []
@@ -94,6 +95,7 @@ class Session:
         self.options["no_signals"] = True
         # inside Blender the budget is a preference, not --budget
         self.options.setdefault("budget_hint", BUDGET_HINT)
+        self.options.setdefault("memory_hint", MEMORY_HINT)
         self.budget = budget
         self.log = collections.deque(maxlen=LOG_LINES)
         self._partial = ""

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import itertools
 
-from ..memory import INSTANCE_BYTES
+from ..memory import INSTANCE_BYTES, dict_bytes
 
 _serial = itertools.count(1)
 
@@ -179,9 +179,17 @@ def _child_done(stack):
         return
 
 
-def held_bytes(root):
-    """The memory budget's estimate of the live instances under ``root``."""
-    return sum(inst.script.size for inst, _ in walk(root))
+def held_bytes(root, memory=None):
+    """The memory budget's estimate of the live instances under ``root``; with
+    ``memory``, their arrays (restored copies) are kept by it too."""
+    total = 0
+    for inst, _ in walk(root):
+        total += inst.script.size
+        if memory is not None:
+            for v in inst.m:
+                if v.__class__ is dict:
+                    memory.keep(v, dict_bytes(v))
+    return total
 
 
 def start(parent, script, *args):

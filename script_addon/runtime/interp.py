@@ -35,7 +35,7 @@ from ..devices import output_root
 from . import data, events
 from .fileaccess import FileAccess
 from ..memory import DEFAULT_MEMORY, DEFAULT_OUTPUT, NODE_BYTES, Budget, OutputBudget, \
-    array_bytes, track_bytes
+    array_bytes, arrays_kept, strings_kept, track_bytes
 from .signals import Signals
 from .timeline import TopLevel
 from .userlib import USER_BUILTINS, load_user_builtins
@@ -122,8 +122,9 @@ class Runtime(Signals):
         self.descriptions = {}       # (filename, line, col) -> "sqrt()"
         self.subscripts = {}         # (filename, line, col) -> an array index's names
         self.watchdog = Watchdog()
-        self.memory = Budget(self.options.get("memory", DEFAULT_MEMORY))
-        self.output_budget = OutputBudget(self.options.get("output_limit", DEFAULT_OUTPUT))
+        opt = self.options.get
+        self.memory = Budget(opt("memory", DEFAULT_MEMORY), opt("memory_hint"))
+        self.output_budget = OutputBudget(opt("output_limit", DEFAULT_OUTPUT))
         self.tops = []               # Blender: top levels bound to the timeline
         self.suspend_plays = False   # Blender: a play suspends the top level
         self._statement_left = None  # the terminal: a statement's time left at its play
@@ -153,10 +154,12 @@ class Runtime(Signals):
                  _S_fmod=_fmod, _S_pow=_pow, _S_arm=self._arm,
                  _S_start=events.start, _S_stop=_stop, _S_play=self._play,
                  _S_kill=events.Instance.kill)
-        G.update(data.HELPERS)
+        G.update(data.HELPERS, _S_array=arrays_kept(data.make_array, self.memory))
 
     def _bind(self, b):
-        self.G[names.builtin(b.name)] = types.MethodType(b.fn, self) if b.rt else b.fn
+        fn = types.MethodType(b.fn, self) if b.rt else b.fn
+        self.G[names.builtin(b.name)] = strings_kept(fn, self.memory, b.name) \
+            if b.returns in ("s", "a") else fn
 
     def add_builtin(self, b):
         """Add a session-only built-in (user Python built-ins, the UI layer)."""
@@ -562,7 +565,7 @@ class Runtime(Signals):
     def _recount_memory(self, roots):
         """After a restore: what the tracks, objects and events hold now."""
         memory = self.memory
-        memory.set_events(sum(events.held_bytes(r) for r in roots))
+        memory.set_events(sum(events.held_bytes(r, memory) for r in roots))
         for key, value in self.G.items():
             if not key.startswith("v_"):
                 continue
