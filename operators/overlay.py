@@ -18,9 +18,10 @@ from bpy.props import IntProperty
 from bpy.types import Operator
 
 from ..script_addon.bridge import overlay
+from .keymaps import Keymaps
 from .reporting import attempt
 
-_KEYMAPS = []
+_KEYMAPS = Keymaps()
 
 
 class SCRIPT_ANIM_OT_overlay_click(Operator):
@@ -56,18 +57,8 @@ classes = (SCRIPT_ANIM_OT_overlay_click,)
 
 
 def register():
-    kc = bpy.context.window_manager.keyconfigs.addon
-    if kc is None:            # background mode: no key configurations
-        return
-    km = kc.keymaps.new(name="3D View", space_type="VIEW_3D")
-    kmi = km.keymap_items.new(SCRIPT_ANIM_OT_overlay_click.bl_idname, "LEFTMOUSE", "PRESS")
-    _KEYMAPS.append((km, kmi))
+    _KEYMAPS.add("3D View", "VIEW_3D", SCRIPT_ANIM_OT_overlay_click.bl_idname, "LEFTMOUSE")
 
 
 def unregister():
-    for km, kmi in _KEYMAPS:
-        try:
-            km.keymap_items.remove(kmi)
-        except (ReferenceError, RuntimeError):
-            pass
-    _KEYMAPS.clear()
+    _KEYMAPS.remove_all()

@@ -29,6 +29,7 @@ from bpy.types import Operator
 from ..script_addon.bridge import session as S
 from ..script_addon.bridge.i18n import rpt
 from ..script_addon.bridge import ui_state
+from .keymaps import Keymaps
 from .reporting import attempt
 
 
@@ -222,27 +223,17 @@ def _text_menu(self, context):
 
 classes = (SCRIPT_ANIM_OT_run_text, SCRIPT_ANIM_OT_rewind, SCRIPT_ANIM_OT_stop,
            SCRIPT_ANIM_OT_reset, SCRIPT_ANIM_OT_log_to_text, SCRIPT_ANIM_OT_run_script_text)
-_KEYMAPS = []
+_KEYMAPS = Keymaps()
 
 
 def register():
     bpy.types.TEXT_MT_text.append(_text_menu)
-    kc = bpy.context.window_manager.keyconfigs.addon
-    if kc is None:            # background mode: no key configurations
-        return
     # Alt P, Blender's Run Script key: on a Script text this operator runs it as
     # Script; on any other text its poll fails and Blender's own runs the Python
-    km = kc.keymaps.new(name="Text", space_type="TEXT_EDITOR")
-    kmi = km.keymap_items.new(SCRIPT_ANIM_OT_run_script_text.bl_idname, "P", "PRESS",
-                              alt=True)
-    _KEYMAPS.append((km, kmi))
+    _KEYMAPS.add("Text", "TEXT_EDITOR", SCRIPT_ANIM_OT_run_script_text.bl_idname, "P",
+                 alt=True)
 
 
 def unregister():
-    for km, kmi in _KEYMAPS:
-        try:
-            km.keymap_items.remove(kmi)
-        except (ReferenceError, RuntimeError):
-            pass
-    _KEYMAPS.clear()
+    _KEYMAPS.remove_all()
     bpy.types.TEXT_MT_text.remove(_text_menu)

@@ -54,8 +54,10 @@ def status_lines(sess, scene):
     if sess.error is not None:
         lines.append(_t("Stopped by an error"))
     elif sess.roots:
-        lines.append(_t("%d of %d play(s) running, frame %d (cycle %d)")
-                     % (live, len(sess.roots), frame, sess.cycles_for(frame)))
+        begun = sum(top.plays for top in sess.rt.tops)   # the program's plays so far
+        state = _t("Play %d of the program running, frame %d (cycle %d)") if live else \
+            _t("Play %d of the program has stopped, frame %d (cycle %d)")
+        lines.append(state % (begun, frame, sess.cycles_for(frame)))
     else:
         lines.append(_t("Ran; no play is bound to the timeline"))
     if sess.rt.interrupted:

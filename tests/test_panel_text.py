@@ -129,10 +129,27 @@ def test_run_button_runs_the_edited_text_and_binds_its_plays(addon, panels):
         assert bpy.ops.script_anim.run_text() == {"FINISHED"}
     sess = S.SESSIONS["count.s"]
     assert panels.log_tail(sess) == ["hello 5", "t=0"]
-    assert panels.status_lines(sess, scene)[0].startswith("1 of 1 play(s) running, frame 1")
+    assert panels.status_lines(sess, scene)[0].startswith("Play 1 of the program running, "
+                                                          "frame 1")
     scene.frame_set(4)
     assert panels.log_tail(sess)[-1] == "t=3"
     assert panels.log_tail(sess, 2) == ["t=2", "t=3"]
+
+
+def test_the_status_counts_the_programs_plays_across_seeks(addon, panels):
+    scene = bpy.context.scene
+    scene.frame_set(1)
+    text = new_text("three.s", "script s() { if (t == 4) stop; }\n"
+                               "for (i = 0; i < 3; i++) play s();\nprint(\"end\\n\");\n")
+    sess = S.run_text(text, scene)
+    for frame, line in ((2, "Play 1 of the program running, frame 2 (cycle 2)"),
+                        (8, "Play 2 of the program running, frame 8 (cycle 8)"),
+                        (13, "Play 3 of the program running, frame 13 (cycle 13)"),
+                        (4, "Play 1 of the program running, frame 4 (cycle 4)"),
+                        (30, "Play 3 of the program has stopped, frame 30 (cycle 30)")):
+        scene.frame_set(frame)
+        assert sess.error is None
+        assert panels.status_lines(sess, scene)[0] == line
 
 
 def test_running_again_replaces_the_previous_run(addon):

@@ -27,7 +27,7 @@ import copy
 class TopLevel:
     """The continuation of one unit's top level: a copyable record."""
 
-    __slots__ = ("step", "pc", "root", "finished", "filename")
+    __slots__ = ("step", "pc", "root", "finished", "filename", "plays")
 
     def __init__(self, step, filename=""):
         self.step = step              # the compiled _S_unit (shared, not copied)
@@ -35,6 +35,7 @@ class TopLevel:
         self.root = None              # root of the current (or last) play
         self.finished = False
         self.filename = filename
+        self.plays = 0                # plays begun so far
 
     def resume(self):
         """Run the top level on to its next ``play`` (returns the new root
@@ -44,6 +45,7 @@ class TopLevel:
             self.finished = True
         else:
             self.root = root
+            self.plays += 1
         return root
 
     def waiting(self):
@@ -58,6 +60,7 @@ class TopLevel:
         new.root = copy.deepcopy(self.root, memo)
         new.finished = self.finished
         new.filename = self.filename
+        new.plays = self.plays
         return new
 
     def __repr__(self):
