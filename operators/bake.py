@@ -19,6 +19,7 @@ from bpy.props import BoolProperty, IntProperty
 from ..script_addon.bridge import bake as _bake
 from ..script_addon.bridge import progress as _progress
 from ..script_addon.bridge import session as _session
+from ..script_addon.bridge.i18n import rpt
 from .reporting import attempt
 
 
@@ -60,7 +61,7 @@ class SCRIPT_ANIM_OT_bake(bpy.types.Operator):
         if not ok:
             return {"CANCELLED"}
         count = sum(len(r.objects) for r in results)
-        self.report({"INFO"}, f"Baked {count} objects over frames {a}-{b}")
+        self.report({"INFO"}, rpt("Baked %d objects over frames %d-%d") % (count, a, b))
         return {"FINISHED"}
 
 

@@ -18,6 +18,7 @@ from bpy.props import BoolProperty, IntProperty, StringProperty
 from bpy_extras.io_utils import ExportHelper
 
 from ..script_addon.bridge import export as _export
+from ..script_addon.bridge.i18n import rpt
 from .reporting import attempt
 
 
@@ -74,7 +75,7 @@ class _ExportScript(ExportHelper):
         end = self.frame_end if props.is_property_set("frame_end") else scene.frame_end
         path = bpy.path.abspath(self.filepath)
         if not path:
-            self.report({"ERROR"}, "Choose a file to export to")
+            self.report({"ERROR"}, rpt("Choose a file to export to"))
             return {"CANCELLED"}
         ok, dev = attempt(self, _export.export_scene, scene, self.kind, path, start, end,
                           backface=self.use_backface, mono=self.use_mono)
@@ -82,7 +83,7 @@ class _ExportScript(ExportHelper):
             return {"CANCELLED"}
         where = path if self.kind == "regis" else \
             (dev.paths[0] + (" ..." if len(dev.paths) > 1 else "") if dev.paths else path)
-        self.report({"INFO"}, f"Wrote {dev.frames} frame(s) to {where}")
+        self.report({"INFO"}, rpt("Wrote %d frame(s) to %s") % (dev.frames, where))
         return {"FINISHED"}
 
 

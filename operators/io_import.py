@@ -28,6 +28,7 @@ from bpy.props import StringProperty
 from bpy_extras.io_utils import ImportHelper
 
 from ..script_addon.bridge.mirror import PROP_NODE, PROP_PROGRAM, PROP_SHAPE, Mirror
+from ..script_addon.bridge.i18n import rpt
 from ..script_addon.errors import ScriptError
 from ..script_addon.formats import DEFAULT_COLOR, PrimData, read_shp
 from ..script_addon.scene.model import World
@@ -106,7 +107,7 @@ class SCRIPT_ANIM_OT_import_object(bpy.types.Operator, ImportHelper):
         ok, top = attempt(self, import_file, path, context.scene, context.view_layer)
         if not ok:
             return {"CANCELLED"}
-        self.report({"INFO"}, f"Imported '{top.name}' from {os.path.basename(path)}")
+        self.report({"INFO"}, rpt("Imported '%s' from %s") % (top.name, os.path.basename(path)))
         return {"FINISHED"}
 
 

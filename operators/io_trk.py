@@ -18,6 +18,7 @@ from bpy.props import EnumProperty, StringProperty
 from bpy_extras.io_utils import ExportHelper, ImportHelper
 
 from ..script_addon.bridge import track_tools as tools
+from ..script_addon.bridge.i18n import rpt
 from .reporting import attempt
 from .tracks import track_items
 
@@ -45,7 +46,7 @@ class SCRIPT_ANIM_OT_import_trk(bpy.types.Operator, ImportHelper):
                             user_errors=(tools.TrackEditError,))
         if not ok:
             return {"CANCELLED"}
-        self.report({"INFO"}, f"Imported {len(track)} marks into track '{name}' ({prog})")
+        self.report({"INFO"}, rpt("Imported %d marks into track '%s' (%s)") % (len(track), name, prog))
         return {"FINISHED"}
 
 
@@ -80,7 +81,7 @@ class SCRIPT_ANIM_OT_export_trk(bpy.types.Operator, ExportHelper):
             user_errors=(tools.TrackEditError,))
         if not ok:
             return {"CANCELLED"}
-        self.report({"INFO"}, f"Wrote {n} marks to {os.path.basename(path)}")
+        self.report({"INFO"}, rpt("Wrote %d marks to %s") % (n, os.path.basename(path)))
         return {"FINISHED"}
 
 

@@ -15,6 +15,7 @@ import bpy
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty
 
 from ..script_addon.bridge import track_tools as tools
+from ..script_addon.bridge.i18n import rpt, tip
 from .reporting import attempt
 
 _ITEMS = []      # Blender needs the strings of dynamic enum items kept alive
@@ -27,7 +28,7 @@ def track_items(self, context):
     if scene is not None:
         for prog, name in tools.tracks_of(scene):
             items.append((tools.track_id(prog, name), f"{name}  ({prog})",
-                          f"Track {name} of {prog}"))
+                          tip("Track %s of %s") % (name, prog)))
     if not items:
         items = [("NONE", "No tracks", "")]
     _ITEMS[:] = items
@@ -48,7 +49,7 @@ class _TrackOperator:
     def execute(self, context):
         track = self.track(context)
         if track is None:
-            self.report({"ERROR"}, "the active F-curve is not a Script track")
+            self.report({"ERROR"}, rpt("The active F-curve is not a Script track"))
             return {"CANCELLED"}
         ok, message = attempt(self, self.run, context, track,
                               user_errors=(tools.TrackEditError,))
@@ -67,7 +68,7 @@ class SCRIPT_ANIM_OT_track_insert(_TrackOperator, bpy.types.Operator):
 
     def run(self, context, track):
         key = tools.insert_at(track, context.scene.frame_current)
-        return f"Inserted a mark at key {key:g} in track '{track.name}'"
+        return rpt("Inserted a mark at key %g in track '%s'") % (key, track.name)
 
 
 class SCRIPT_ANIM_OT_track_delete(_TrackOperator, bpy.types.Operator):
@@ -78,7 +79,7 @@ class SCRIPT_ANIM_OT_track_delete(_TrackOperator, bpy.types.Operator):
 
     def run(self, context, track):
         n = tools.delete_keys(track, tools.selected_keys(track))
-        return f"Deleted {n} mark{'s' if n != 1 else ''} of track '{track.name}'"
+        return rpt("Deleted %d mark(s) of track '%s'") % (n, track.name)
 
 
 class SCRIPT_ANIM_OT_track_merge(_TrackOperator, bpy.types.Operator):
@@ -96,7 +97,7 @@ class SCRIPT_ANIM_OT_track_merge(_TrackOperator, bpy.types.Operator):
     def run(self, context, track):
         source = tools.track_by_id(context.scene, self.source)
         n = tools.merge(track, source)
-        return f"Track '{track.name}' has {n} marks"
+        return rpt("Track '%s' has %d marks") % (track.name, n)
 
 
 class SCRIPT_ANIM_OT_track_scale_interval(_TrackOperator, bpy.types.Operator):
@@ -114,7 +115,7 @@ class SCRIPT_ANIM_OT_track_scale_interval(_TrackOperator, bpy.types.Operator):
         if len(keys) < 2:
             raise tools.TrackEditError("select the keyframes of two marks")
         shift = tools.scale_interval(track, keys[0], keys[-1], self.factor)
-        return f"The marks after key {keys[-1]:g} moved by {shift:g} frames"
+        return rpt("The marks after key %g moved by %g frames") % (keys[-1], shift)
 
 
 class SCRIPT_ANIM_OT_track_move_mark(_TrackOperator, bpy.types.Operator):
@@ -130,7 +131,7 @@ class SCRIPT_ANIM_OT_track_move_mark(_TrackOperator, bpy.types.Operator):
         if len(keys) != 1:
             raise tools.TrackEditError("select the keyframe of one mark")
         new = tools.move_mark(track, keys[0], self.offset)
-        return f"The mark is at key {new:g}"
+        return rpt("The mark is at key %g") % new
 
 
 class SCRIPT_ANIM_OT_track_use_tcb(_TrackOperator, bpy.types.Operator):
@@ -153,7 +154,7 @@ class SCRIPT_ANIM_OT_track_revert(_TrackOperator, bpy.types.Operator):
 
     def run(self, context, track):
         tools.revert(track)
-        return f"Track '{track.name}' follows its program again"
+        return rpt("Track '%s' follows its program again") % track.name
 
 
 class SCRIPT_ANIM_OT_track_derivatives(_TrackOperator, bpy.types.Operator):
@@ -204,7 +205,7 @@ class SCRIPT_ANIM_OT_track_path(bpy.types.Operator):
         ok, obj = attempt(self, make_path, user_errors=(tools.TrackEditError,))
         if not ok:
             return {"CANCELLED"}
-        self.report({"INFO"}, f"Made the path '{obj.name}'")
+        self.report({"INFO"}, rpt("Made the path '%s'") % obj.name)
         return {"FINISHED"}
 
 

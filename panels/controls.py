@@ -70,9 +70,12 @@ def waiting_line(sess):
     w = getattr(sess, "waiting", None)
     if w is None:
         return ""
-    what = {"pick": "a pick in", "press": "a press of", "value": "a new value of",
-            "text": "an edit of", "point": "a point in"}.get(w.how, "input for")
-    return _t("Waiting for %s '%s'") % (what, w.name)
+    line = {"pick": _t("Waiting for a pick in '%s'"),
+            "press": _t("Waiting for a press of '%s'"),
+            "value": _t("Waiting for a new value of '%s'"),
+            "text": _t("Waiting for an edit of '%s'"),
+            "point": _t("Waiting for a point in '%s'")}.get(w.how)
+    return (line or _t("Waiting for input for '%s'")) % w.name
 
 
 def draw_controls(layout, context):
@@ -80,55 +83,60 @@ def draw_controls(layout, context):
     programs = control_rows(scene)
     if not programs:
         for line in EMPTY_LINES:
-            layout.label(text=_t(line))
+            layout.label(text=_t(line), translate=False)
         return
     for sess, prompt, rows in programs:
         box = layout.box()
         head = box.row()
-        head.label(text=sess.key, icon="TEXT")
+        head.label(text=sess.key, icon="TEXT", translate=False)
         op = head.operator("script_anim.controls_reset", text="", icon="LOOP_BACK")
         op.program = sess.key
         if prompt:                       # the prompt area: text, not an error
-            box.row().label(text=prompt, icon="INFO")
+            box.row().label(text=prompt, icon="INFO", translate=False)
         wait = waiting_line(sess)
         if wait:
-            box.row().label(text=wait, icon="TIME")
+            box.row().label(text=wait, icon="TIME", translate=False)
         col = box.column(align=True)
         for control, item, extra in rows:
             if control.kind == "button":
-                op = col.operator("script_anim.control_press", text=control.name)
+                op = col.operator("script_anim.control_press", text=control.name,
+                                  translate=False)
                 op.program = sess.key
                 op.control = control.name
             elif control.kind == "locator":
                 where = _t("3D cursor") if control.name == "cursor" else control.name
                 if extra is None:
-                    col.label(text=_t("%s: not read yet") % where, icon="EMPTY_AXIS")
+                    col.label(text=_t("%s: not read yet") % where, icon="EMPTY_AXIS",
+                              translate=False)
                 else:
                     x, y, z = extra
-                    col.label(text=f"{where}: {x:.3g}, {y:.3g}, {z:.3g}", icon="EMPTY_AXIS")
+                    col.label(text=f"{where}: {x:.3g}, {y:.3g}, {z:.3g}", icon="EMPTY_AXIS",
+                              translate=False)
             elif control.kind == "locator2":
                 u, v = extra if extra is not None else (0.5, 0.5)
-                col.label(text=f"{control.name}: {u:.2f}, {v:.2f}", icon="PIVOT_CURSOR")
+                col.label(text=f"{control.name}: {u:.2f}, {v:.2f}", icon="PIVOT_CURSOR",
+                          translate=False)
             elif item is None:
-                col.label(text=_t("%s: not read yet") % control.name)
+                col.label(text=_t("%s: not read yet") % control.name, translate=False)
             elif control.kind == "selection":
                 _draw_selection(col, sess, control, item)
             elif control.kind in ("slider", "dial"):
-                col.prop(item, "value", text=control.label)
+                col.prop(item, "value", text=control.label, translate=False)
             elif control.kind == "menu":
-                col.prop(item, "choice", text=control.name)
+                col.prop(item, "choice", text=control.name, translate=False)
             elif control.kind == "textfield":
-                col.prop(item, "text", text=control.name)
+                col.prop(item, "text", text=control.name, translate=False)
 
 
 def _draw_selection(col, sess, control, item):
     """A selection menu as a row of toggle buttons (pressed: selected)."""
     value = int(item.value)
     row = col.row(align=True)
-    row.label(text=control.name)
+    row.label(text=control.name, translate=False)
     for i, word in enumerate(control.items):
         on = bool(value >> i & 1) if inclusive_menu(control) else value == i
-        op = row.operator("script_anim.selection_pick", text=word, depress=on)
+        op = row.operator("script_anim.selection_pick", text=word, depress=on,
+                          translate=False)
         op.program = sess.key
         op.control = control.name
         op.index = i

@@ -19,6 +19,7 @@ from bpy.props import FloatProperty, PointerProperty
 from ..script_addon.bridge import fcurve_tracks as FT
 from ..script_addon.bridge import track_tools as tools
 from ..script_addon.bridge import reports
+from ..script_addon.bridge.i18n import iface as _t, rpt
 from ..script_addon.errors import ScriptError
 
 MAX_ROWS = 12          # marks listed around the selection / current frame
@@ -46,15 +47,15 @@ def _getter(index):
 def _setter(name):
     def set_(self, value):
         track, keys = active_marks(bpy.context, readonly=False)
-        if track is None or not keys:
+        if track is None:
             return
-        try:
+        try:                             # no keys selected: set_tcb says so
             tools.set_tcb(track, keys, **{name: value})
         except (tools.TrackEditError, ScriptError) as e:
-            reports.report_info(f"Script: {e}")          # the Info area, not the console
+            reports.report_info(rpt("Script: %s") % e)   # the Info area, not the console
         except Exception as e:  # noqa: BLE001 - a slider must never raise into Blender
-            reports.report_info(f"Script: internal error while setting {name}: "
-                                f"{type(e).__name__}: {e}")
+            reports.report_info(rpt("Script: internal error while setting %s: %s: %s")
+                                % (name, type(e).__name__, e))
     return set_
 
 
@@ -118,9 +119,12 @@ class GRAPH_PT_script_track(bpy.types.Panel):
             return
         live = FT.live_track(context.scene, track.prog, track.name) is not None
         col = layout.column(align=True)
-        col.label(text=f"{track.name}  ({track.prog})", icon="GRAPH")
-        col.label(text=f"{track.kind.capitalize()}, {len(track)} marks of "
-                       f"{track.nvalues} values" + ("" if live else " (program not running)"))
+        col.label(text=f"{track.name}  ({track.prog})", icon="GRAPH", translate=False)
+        kind = {FT.LINEAR: _t("Linear"), FT.SPLINE: _t("Spline"),
+                FT.ACCMOTION: _t("Accmotion")}.get(track.kind, track.kind)
+        col.label(text=(_t("%s, %d marks of %d values") if live else
+                        _t("%s, %d marks of %d values (program not running)"))
+                  % (kind, len(track), track.nvalues), translate=False)
         if track.edited:
             box = layout.box()
             box.label(text="Edited here: the program's top level", icon="PINNED")
@@ -137,7 +141,7 @@ class GRAPH_PT_script_track(bpy.types.Panel):
         for key, values, selected, manual in rows:
             text = f"{_num(key)}:  " + "  ".join(_num(v) for v in values)
             icon = "ERROR" if manual else ("KEYFRAME_HLT" if selected else "KEYFRAME")
-            box.label(text=text, icon=icon)
+            box.label(text=text, icon=icon, translate=False)
         if after:
             box.label(text="...")
 
@@ -150,8 +154,8 @@ class GRAPH_PT_script_track(bpy.types.Panel):
                 col.prop(ui, "bias", slider=True)
                 manual = [k for k in keys if k in set(track.manual_keys)]
                 if manual:
-                    col.label(text=f"{len(manual)} selected mark{'s' if len(manual) > 1 else ''}"
-                                   " with hand-set handles (not TCB)", icon="ERROR")
+                    col.label(text=_t("%d selected mark(s) with hand-set handles (not TCB)")
+                              % len(manual), icon="ERROR", translate=False)
                     col.operator("script_anim.track_use_tcb", icon="HANDLE_AUTO")
             else:
                 col.label(text="Select keyframes to set T, C, B", icon="INFO")

@@ -75,15 +75,15 @@ def untrusted_lines(sess, trust_from_ui=True):
         return []
     import os
     names = ", ".join(sorted({os.path.basename(p) for p in skipped}))
-    lines = [f"This program needs the Python built-ins of {names}",
-             f"(in {os.path.dirname(skipped[0]) or '.'}), which were not loaded:",
-             "the file was opened with Auto Run Python Scripts off, so",
-             "its Python code is not trusted and the program stopped."]
+    lines = [_t("This program needs the Python built-ins of %s") % names,
+             _t("(in %s), which were not loaded:") % (os.path.dirname(skipped[0]) or "."),
+             _t("the file was opened with Auto Run Python Scripts off, so"),
+             _t("its Python code is not trusted and the program stopped.")]
     if trust_from_ui:
-        lines.append("If you trust this file, press Run Program: it runs as yours.")
+        lines.append(_t("If you trust this file, press Run Program: it runs as yours."))
     else:
-        lines.append("If you trust this file, turn on Trust Programs Run from the UI")
-        lines.append("in the add-on's preferences, then press Run Program.")
+        lines.append(_t("If you trust this file, turn on Trust Programs Run from the UI"))
+        lines.append(_t("in the add-on's preferences, then press Run Program."))
     return lines
 
 
@@ -107,13 +107,15 @@ def log_tail(sess, n=LOG_LINES, without_error=False):
     return log[-n:] if n else log
 
 
-def event_lines(sess):
-    """``(depth, text)`` of every instance of the event tree, depth first."""
+def event_lines(sess, with_state=False):
+    """``(depth, text)`` of every instance of the event tree, depth first
+    (``with_state``: ``(depth, text, stopped)``)."""
     if sess is None:
         return []
     rows = []
     for depth, name, t, stopped in sess.event_rows():
-        rows.append((depth, f"{name}  stopped" if stopped else f"{name}  t={t:g}"))
+        text = _t("%s  stopped") % name if stopped else "%s  t=%g" % (name, t)
+        rows.append((depth, text, stopped) if with_state else (depth, text))
     return rows
 
 
@@ -124,19 +126,19 @@ def describe(value):
     if isinstance(value, str):
         return '"' + value.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
     if value is None:
-        return "(unset)"
+        return _t("(unset)")
     if isinstance(value, tuple):
-        return "vector (" + ", ".join(f"{c:g}" for c in value) + ")"
+        return _t("vector (%s)") % ", ".join(f"{c:g}" for c in value)
     if isinstance(value, dict):
-        return f"array of {len(value)}"
+        return _t("array of %d") % len(value)
     if isinstance(value, _events.Instance):
-        return (f"event {value.script.name} stopped" if value.dead
-                else f"event {value.script.name} t={value.t:g}")
+        return (_t("event %s stopped") % value.script.name if value.dead
+                else _t("event %s t=%g") % (value.script.name, value.t))
     try:
         n = len(value)
     except TypeError:
         return type(value).__name__
-    return f"track, {n} mark{'s' if n != 1 else ''}"
+    return _t("track, %d mark") % n if n == 1 else _t("track, %d marks") % n
 
 
 def global_lines(sess):
@@ -158,7 +160,7 @@ def _lines_box(layout, lines, alert=False):
     col = box.column(align=True)
     col.alert = alert
     for line in lines:
-        col.label(text=line.replace("\t", "    "))
+        col.label(text=line.replace("\t", "    "), translate=False)
     return box
 
 
@@ -205,7 +207,7 @@ class TEXT_PT_script_run(_ScriptTab, Panel):
             layout.label(text="Open or create a text to run it")
             return
         for line in status_lines(sess, scene):
-            layout.label(text=line)
+            layout.label(text=line, translate=False)
         # the preferences are looked at only when there is something to say
         why = untrusted_lines(sess) and untrusted_lines(sess, _trust_from_ui(context))
         if why:
@@ -231,15 +233,15 @@ class TEXT_PT_script_events(_ScriptTab, Panel):
     def draw(self, context):
         layout = self.layout
         sess = session_of_text(getattr(context.space_data, "text", None))
-        rows = event_lines(sess)
+        rows = event_lines(sess, with_state=True)
         col = layout.column(align=True)
         if not rows:
             col.label(text="No events")
-        for depth, line in rows:
+        for depth, line, stopped in rows:
             row = col.row(align=True)
             if depth:
                 row.separator(factor=2.0 * depth)
-            row.label(text=line, icon="DOT" if "stopped" not in line else "X")
+            row.label(text=line, icon="X" if stopped else "DOT", translate=False)
         glob = global_lines(sess)
         if glob:
             layout.label(text="Globals")

@@ -49,8 +49,9 @@ class Layout:
     def separator(self, *args, **kw):
         pass
 
-    def label(self, text="", icon="NONE"):
+    def label(self, text="", icon="NONE", **kw):
         assert icon in ICONS, icon
+        assert set(kw) <= set(bpy.types.UILayout.bl_rna.functions["label"].parameters.keys())
         self.log.append(("label", text, icon))
 
     def prop(self, data, prop, text=None, icon="NONE", **kw):

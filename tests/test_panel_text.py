@@ -57,18 +57,26 @@ class Layout:
     def _icon(self, icon):
         assert icon in ICONS, f"unknown icon {icon!r}"
 
-    def label(self, text="", icon="NONE"):
+    @staticmethod
+    def _params(fn, kw):
+        known = bpy.types.UILayout.bl_rna.functions[fn].parameters.keys()
+        assert not set(kw) - set(known), f"UILayout.{fn} has no {set(kw) - set(known)}"
+
+    def label(self, text="", icon="NONE", **kw):
         self._icon(icon)
+        self._params("label", kw)
         self.log.append(("label", text, self.alert))
 
     def prop(self, data, prop, text=None, icon="NONE", **_kw):
         self._icon(icon)
+        self._params("prop", _kw)
         assert prop in data.bl_rna.properties, f"{data!r} has no property {prop!r}"
         getattr(data, prop)
         self.log.append(("prop", prop, text))
 
     def operator(self, idname, text=None, icon="NONE", **_kw):
         self._icon(icon)
+        self._params("operator", _kw)
         module, _, name = idname.partition(".")
         assert name in dir(getattr(bpy.ops, module)), f"operator {idname} is not registered"
         props = getattr(getattr(bpy.ops, module), name).get_rna_type().properties.keys()

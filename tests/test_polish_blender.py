@@ -366,3 +366,69 @@ def test_undo_of_stop_takes_the_request_back(addon):
     sess = S.SESSIONS["stop.s"]
     bpy.context.scene.frame_set(10)
     assert sess.rt.interrupted and sess.roots[0].dead
+
+
+def test_a_failing_tcb_slider_reports_in_the_info_area(addon, capfd):
+    """A real T/C/B slider of the Graph Editor's Script panel set with no mark
+    selected: its failure is queued, and the timer's flush reports it through
+    Blender's reports (the bpy module writes reports to the terminal)."""
+    from script_addon.bridge import reports
+    from test_fcurve_util import GraphEditor, run
+    sess = run("track px;\nreal v;\ntkinsert(px, 0, 0, 0, 0, 0);\ntkinsert(px, 10, 4, 0.5, 0, 0);\n"
+               "script s() { v = spline(px, t); }\nplay s();\n", name="tcb.s")
+    bpy.context.scene.frame_set(2)
+    px = sess.rt.G["v_px"]
+    for fc in px.curves():
+        for kp in fc.keyframe_points:
+            kp.select_control_point = kp.select_left_handle = kp.select_right_handle = False
+    capfd.readouterr()
+    with GraphEditor().ctx(active_editable_fcurve=px.curves()[0]) as ctx:
+        ctx.window_manager.script_anim_track.tension = 0.25     # the slider's setter
+    assert reports._REPORTS == [("ERROR", "Script: select the keyframes of the marks to change")]
+    assert px.marks() == [(0.0, (0.0, 0.0, 0.0, 0.0)), (10.0, (4.0, 0.5, 0.0, 0.0))]
+    reports.flush_reports()                                     # what the timer runs
+    assert reports._REPORTS == []
+    assert "Error: Script: select the keyframes of the marks to change" in capfd.readouterr().out
+
+
+def test_ui_strings_go_through_blenders_translation_api(addon, monkeypatch):
+    """The i18n layer is Blender's own pgettext; a translation given to it changes
+    what a panel draws and what an operator reports. (This bpy build has no
+    international support, so Blender's tables cannot be filled here: the
+    translation is put in at our layer's names, where the panels and
+    operators look it up.)"""
+    from bpy.app import translations
+    from script_addon.bridge import i18n
+    assert i18n.iface is translations.pgettext_iface
+    assert i18n.tip is translations.pgettext_tip
+    assert i18n.rpt is getattr(translations, "pgettext_rpt", translations.pgettext_tip)
+    french = {"Play %d of the program running, frame %d (cycle %d)":
+              "Lecture %d du programme, image %d (cycle %d)",
+              "No text to run: open a Script program in the Text Editor":
+              "Aucun texte : ouvrez un programme Script"}
+    if bpy.app.build_options.international:            # a full Blender: its own tables
+        translations.register("script_anim_test", {"fr_FR": {
+            ("*", k): v for k, v in french.items()}})
+        bpy.context.preferences.view.language = "fr_FR"
+    else:
+        translate = lambda msg, *ctx: french.get(msg, msg)   # noqa: E731
+        monkeypatch.setattr(addon.panels.text, "_t", translate)
+        monkeypatch.setattr(addon.operators.run, "rpt", translate)
+    try:
+        text = new_text("fr.s", "script s() { if (t == 9) stop; }\nplay s();\n")
+        sess = S.run_text(text, bpy.context.scene)
+        bpy.context.scene.frame_set(3)
+        layout = Layout()
+        addon.panels.text.TEXT_PT_script_run.draw(
+            type("P", (), {"layout": layout})(), type("C", (), {
+                "scene": bpy.context.scene, "space_data": type("S", (), {"text": text})(),
+                "screen": None})())
+        drawn = [e[1] for e in layout.log if e[0] == "label"]
+        assert "Lecture 1 du programme, image 3 (cycle 3)" in drawn, drawn
+        assert sess.error is None
+        with pytest.raises(RuntimeError, match="Aucun texte : ouvrez un programme Script"):
+            bpy.ops.script_anim.run_text(text="")          # no text in this context
+    finally:
+        if bpy.app.build_options.international:
+            bpy.context.preferences.view.language = "DEFAULT"
+            translations.unregister("script_anim_test")
