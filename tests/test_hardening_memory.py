@@ -122,8 +122,8 @@ def test_display_output_stops_at_the_output_limit(tmp_path, display, output):
     prog = tmp_path / "f.s"
     prog.write_text("initdisplay();\ndisplayline(0, 0, 100, 100);\nfor (;;) flushdisplay();\n")
     target = tmp_path / output
-    rc, out, err = cli(["--display", display, "--output", str(target),
-                        "--output-limit", "2M", str(prog)])
+    rc, out, err = cli(["--display", display, "--output", str(target), "--budget", "300",
+                        "--output-limit", "2M", str(prog)])   # not the time budget, under load
     assert rc == 1 and f"{prog}:3:10: error: display output limit of 2 MiB" in err
     assert "--output-limit" in err and "Traceback" not in err
     size = sum(f.stat().st_size for f in tmp_path.rglob("*") if f.is_file() and f != prog)
@@ -285,3 +285,17 @@ def test_kept_objects_are_swept_by_their_references():
     assert b.used == b.kept == 900
     b.keep(kept[0], 300, "again")             # kept once however often it is made
     assert b.used == 900
+
+
+def test_growing_strings_and_local_arrays_in_the_terminal(tmp_path):
+    prog = tmp_path / "grow.s"
+    prog.write_text('string s;\ns = "ab";\nfor (;;) s = strcat(s, s);\n')
+    rc, _, err = cli(["--memory", "8M", str(prog)])
+    assert rc == 1 and err.startswith(f"{prog}:3:14: error: memory budget of 8 MiB exceeded "
+                                      "by the string strcat() made (raise it with --memory)")
+    assert "Traceback" not in err
+    prog.write_text("function f(real n)\nreal a[50000];\n{ a[1] = n; return f(n + 1); }\n"
+                    "f(0);\n")
+    rc, _, err = cli(["--memory", "8M", str(prog)])
+    assert rc == 1 and err.startswith(f"{prog}:2:6: error: memory budget of 8 MiB exceeded "
+                                      "by a local array of 50000 elements")
