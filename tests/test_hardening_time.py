@@ -249,3 +249,70 @@ def test_a_timeout_between_activations_names_the_program():
         rt.call_guarded(host_loop)
     assert info.value.file == "prog.s" and "time budget of 5 s" in info.value.message
     assert info.value.format().startswith("prog.s: error: time budget")
+
+
+@pytest.fixture
+def guard():
+    """The real runaway guard, armed by the test; disarmed afterwards."""
+    wd = W.Watchdog()
+    yield wd
+    wd.disarm()
+
+
+def test_the_guard_waits_for_the_end_of_an_uninterrupted_block(guard):
+    from script_addon.uninterrupted import uninterrupted
+    done = []
+    try:
+        with uninterrupted():
+            guard.arm(0.01)
+            time.sleep(0.2)                   # the alarm comes, and waits
+            done.append("block")
+        time.sleep(1.0)                       # the timeout comes here, at once
+        done.append("after")
+    except ScriptTimeout:
+        guard.disarm()                        # as the runtime does once it is caught
+        done.append("stopped")
+    assert done == ["block", "stopped"]
+
+
+@pytest.mark.parametrize("where", ["vs100", "trk", "data"])
+def test_a_timeout_as_a_file_opens_leaves_no_file_unclosed(guard, monkeypatch, tmp_path,
+                                                            where):
+    """The instant between open() and ``with``: the timeout lands after the file
+    is closed (the fuzzing suite found "unclosed file" from a VS100 frame)."""
+    import builtins
+    import gc
+    import warnings
+    import numpy as np
+    from script_addon.devices import vs100
+    from script_addon.tracks import trkfile
+    module = {"vs100": vs100, "trk": trkfile, "data": files}[where]
+    opened = []
+
+    def late_open(*args, **kw):
+        f = builtins.open(*args, **kw)
+        opened.append(f)
+        guard.arm(0.01)
+        time.sleep(0.2)                       # the deadline passes as open() returns
+        return f
+    monkeypatch.setattr(module, "open", late_open, raising=False)
+    path = tmp_path / "f.txt"
+    path.write_text("trk\n1\n0 1\n")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        stopped = False
+        try:
+            if where == "vs100":
+                vs100.write_xbm(str(path), np.zeros((8, 8), bool))
+            elif where == "trk":
+                trkfile.read_trk(str(path))
+            else:
+                files.read_text(str(path))
+            time.sleep(1.0)
+        except ScriptTimeout:
+            guard.disarm()                    # as the runtime does once it is caught
+            stopped = True
+        assert stopped and opened and opened[0].closed
+        opened.clear()
+        gc.collect()
+    assert not [w for w in caught if issubclass(w.category, ResourceWarning)]

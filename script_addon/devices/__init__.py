@@ -23,6 +23,7 @@ import os
 import sys
 
 from ..errors import ScriptRuntimeError
+from ..uninterrupted import uninterrupted
 from .base import Device
 from .null import NullDevice
 from .regis import RegisDevice
@@ -115,10 +116,11 @@ def open_display(rt) -> Device:
     kind = device_kind(options)
     write = getattr(rt, "write", None)
     files = getattr(rt, "files", None)
-    dev = open_device(kind, options.get("output"), write,
-                      check_write=files.check_write if files is not None else None,
-                      mono=bool(options.get("mono")))
-    rt.display = dev
+    with uninterrupted():        # the stream's file is rt's before the alarm can land
+        dev = open_device(kind, options.get("output"), write,
+                          check_write=files.check_write if files is not None else None,
+                          mono=bool(options.get("mono")))
+        rt.display = dev
     return dev
 
 

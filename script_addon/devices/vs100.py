@@ -36,6 +36,7 @@ import re
 import numpy as np
 
 from ..errors import ScriptRuntimeError
+from ..uninterrupted import uninterrupted
 from ..view.raster import line_pixels
 from .base import DISPLAY_HEIGHT, Device
 
@@ -100,7 +101,7 @@ def xbm_text(raster, name) -> str:
 def write_xbm(path, raster, name=None):
     """Write ``raster`` as an XBM file at ``path``."""
     text = xbm_text(raster, name or c_name(path))
-    with open(path, "w", encoding="ascii", newline="\n") as fh:
+    with uninterrupted(), open(path, "w", encoding="ascii", newline="\n") as fh:
         fh.write(text)
 
 

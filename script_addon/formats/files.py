@@ -16,12 +16,13 @@ from __future__ import annotations
 import os
 
 from .. import errors
+from ..uninterrupted import uninterrupted
 
 
 def read_text(path) -> str:
     """The text of a data file; unreadable or non-text files are errors."""
     try:
-        with open(path, "rb") as f:
+        with uninterrupted(), open(path, "rb") as f:
             raw = f.read()
     except OSError as e:
         raise errors.data_error(path, "", None, None,

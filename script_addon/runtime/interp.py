@@ -154,7 +154,7 @@ class Runtime(Signals):
                  _S_fmod=_fmod, _S_pow=_pow, _S_arm=self._arm,
                  _S_start=events.start, _S_stop=_stop, _S_play=self._play,
                  _S_kill=events.Instance.kill)
-        G.update(data.HELPERS, _S_array=arrays_kept(data.make_array, self.memory))
+        G.update(data.HELPERS, **{names.helper("array"): arrays_kept(data.make_array, self.memory)})
 
     def _bind(self, b):
         fn = types.MethodType(b.fn, self) if b.rt else b.fn

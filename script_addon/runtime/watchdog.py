@@ -26,6 +26,7 @@ import threading
 import time
 
 from ..errors import ScriptTimeout
+from ..uninterrupted import busy
 
 _set_async_exc = ctypes.PYFUNCTYPE(ctypes.c_int, ctypes.c_ulong, ctypes.py_object)(
     ("PyThreadState_SetAsyncExc", ctypes.pythonapi))
@@ -86,6 +87,10 @@ class _Alarm:
                 # the guard itself is running (disarming, or reporting an error
                 # that already stops the program): not here, a moment later
                 signal.setitimer(signal.ITIMER_REAL, REFIRE)
+                return
+            if busy():
+                # a file is being opened or closed (uninterrupted.py): right after
+                signal.setitimer(signal.ITIMER_REAL, GC_REFIRE)
                 return
             if _in_gc_callback(frame):
                 # Python would drop it here: try again very soon, until the
@@ -240,7 +245,8 @@ class Watchdog:
                 time.sleep(POLL)
                 with self._lock:
                     now = time.monotonic()
-                    if (self.active and not self._timer and now > self.deadline):
+                    if (self.active and not self._timer and now > self.deadline
+                            and not busy()):
                         # sent again every REFIRE seconds until disarmed: one
                         # raised where Python drops exceptions is not the end
                         self.fired = True

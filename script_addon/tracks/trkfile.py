@@ -27,6 +27,7 @@ import os
 import re
 
 from ..errors import ScriptRuntimeError, data_error
+from ..uninterrupted import uninterrupted
 from .track import Track, fmt_num
 
 _TOKEN = re.compile(r"\S+")
@@ -127,7 +128,8 @@ def parse_trk(text: str, path="<track>"):
 def read_trk(path):
     """Read the ``.trk`` file at ``path``: ``(marks, nvalues)``."""
     try:
-        with open(path, encoding="utf-8-sig", errors="replace", newline="") as f:
+        with uninterrupted(), open(path, encoding="utf-8-sig", errors="replace",
+                                   newline="") as f:
             text = f.read()
     except OSError as exc:
         raise ScriptRuntimeError(
@@ -159,7 +161,7 @@ def write_trk(path, marks, nvalues, name=None):
     """Write ``marks`` to the file ``path``."""
     text = format_trk(marks, nvalues, name)
     try:
-        with open(path, "w", encoding="utf-8", newline="\n") as f:
+        with uninterrupted(), open(path, "w", encoding="utf-8", newline="\n") as f:
             f.write(text)
     except OSError as exc:
         raise ScriptRuntimeError(
