@@ -316,3 +316,21 @@ def test_a_timeout_as_a_file_opens_leaves_no_file_unclosed(guard, monkeypatch, t
         opened.clear()
         gc.collect()
     assert not [w for w in caught if issubclass(w.category, ResourceWarning)]
+
+
+def test_a_timeout_between_activations_is_located_at_the_play():
+    """The guard's alarm may land in the scheduler, between two activations,
+    where no Script code runs: the error names the play whose cycle it was
+    (the fuzzing suite found "fuzz.s: error: time budget ..." without a line)."""
+    rt = Runtime(out=lambda s: None)
+    rt.run_source("script s() { if (t == 2) stop; }\nx = 1;\n  play s();\n", "p.s")
+    err = rt._translate(ScriptTimeout("time budget exceeded"))   # no Script frame
+    assert (err.file, err.line, err.col) == ("p.s", 3, 3)
+    assert err.format().startswith("p.s:3:3: error: time budget of 10 s exceeded")
+    src = ("script kid() { }\nscript s() { if (t == 0) for (i = 0; i < 300000; i++) "
+           "start kid(); }\nplay s();\n")
+    for _ in range(3):              # mostly the scheduler's time: empty activations
+        wide = Runtime(out=lambda s: None, budget=0.05)
+        with pytest.raises(ScriptError) as info:
+            wide.run_source(src, "w.s")
+        assert info.value.file == "w.s" and info.value.line in (2, 3), info.value.format()

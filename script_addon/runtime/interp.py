@@ -128,6 +128,7 @@ class Runtime(Signals):
         self.tops = []               # Blender: top levels bound to the timeline
         self.suspend_plays = False   # Blender: a play suspends the top level
         self._statement_left = None  # the terminal: a statement's time left at its play
+        self._play_at = None         # (code, lasti) of the last play (see _translate)
         self.frames_played = 0
         self.current_dir = None
         self._world = None
@@ -250,15 +251,10 @@ class Runtime(Signals):
         return Track(name)
 
     def search_dirs(self):
-        dirs = []
-        if self.current_dir:
-            dirs.append(Path(self.current_dir))
-        for p in self.options.get("path", []) or []:
-            dirs.append(Path(p))
-        for p in os.environ.get("SCRIPT_PATH", "").split(os.pathsep):
-            if p:
-                dirs.append(Path(p))
-        return dirs
+        dirs = [Path(self.current_dir)] if self.current_dir else []
+        dirs += [Path(p) for p in self.options.get("path", []) or []]
+        return dirs + [Path(p) for p in os.environ.get("SCRIPT_PATH", "").split(os.pathsep)
+                       if p]
 
     @property
     def globals(self):
@@ -405,6 +401,7 @@ class Runtime(Signals):
         """``play`` (compiled top level): the new root; the top level resumes
         at block ``pc`` once its tree has stopped."""
         root = events.start(None, script, *args)
+        self._play_at = ((f := sys._getframe(1)).f_code, f.f_lasti)   # the play statement
         top.pc = pc
         if not self.suspend_plays:
             # the terminal: the statement's clock stops while its play runs
@@ -468,8 +465,10 @@ class Runtime(Signals):
 
     def _locate(self, err, exc):
         frames = self._script_frames(exc.__traceback__)
-        if frames and err.line is None:
-            frame, code, lasti = frames[-1]
+        # stopped between activations (the scheduler's loop): at the play it runs
+        at = frames[-1][1:] if frames else self._play_at
+        if at is not None and err.line is None:
+            code, lasti = at
             line, col = self._position(code, lasti)
             src = line_of(self.sources.get(code.co_filename, ""), line)
             err.located(code.co_filename, line, col, src)
@@ -481,8 +480,7 @@ class Runtime(Signals):
         try:
             return self._translate_located(e)
         except MemoryError:             # no memory left even for the message
-            err = ScriptRuntimeError("out of memory")
-            return err
+            return ScriptRuntimeError("out of memory")
 
     def _translate_located(self, e):
         frames = self._script_frames(e.__traceback__)
@@ -523,8 +521,8 @@ class Runtime(Signals):
             msg = f"internal error{where}: {type(e).__name__}: {e}"
         err = ScriptRuntimeError(msg)
         err.__cause__ = e
-        if not frames and self.sources:   # stopped between activations (Blender's
-            err.file = next(reversed(self.sources))   # cycle loop): the program's file
+        if not frames and self.sources and not self._play_at:   # a host's loop: the
+            err.file = next(reversed(self.sources))              # program's file
         return self._locate(err, e)
 
     # ------------------------------------------------------------ state
