@@ -173,7 +173,7 @@ def test_untrusted_file_cannot_overwrite_or_read_the_users_files(addon, tmp_path
     victim = tmp_path / "victim.txt"
     victim.write_text("precious\n")
     secret = tmp_path / "secret.trk"
-    secret.write_text("trk 1\n0 42\n")
+    secret.write_text("trk 1\n0 424242.125\n")      # a value no temporary path holds
     cases = {
         "save.s": f'track k;\ntkinsert(k, 0, 1);\nscript s() {{\n  on (t == 1) tksave(k, "{victim}");\n}}\n'
                   'play s();\n',
@@ -203,6 +203,6 @@ def test_untrusted_file_cannot_overwrite_or_read_the_users_files(addon, tmp_path
         assert err.file == name and err.line == line, (name, err.format())
         assert ("not found" if name == "find.s" else "untrusted program may not") in \
             err.message, (name, err.format())
-        assert "42" not in err.format()
+        assert "424242" not in err.format()
         assert victim.read_text() == "precious\n"
         bpy.ops.wm.read_homefile(use_empty=True)
