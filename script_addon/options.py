@@ -12,7 +12,8 @@ from __future__ import annotations
 
 import os
 
-from .errors import UsageError
+from .devices import output_root
+from .errors import ScriptRuntimeError, UsageError
 from .memory import parse_size
 
 #: ``--render`` without ``--frames``: cycles run ahead to find the end of a
@@ -94,7 +95,7 @@ def run_options(args):
     ``--output`` (which the user names, so even an untrusted program may write
     it), the ``--set`` control values and the ``--path`` folders; an exhausted
     budget is raised with ``--budget`` (a command line, not the panel)."""
-    return {
+    opts = {
         "display": args.display or os.environ.get("SCRIPT_DISPLAY") or "none",
         "output": args.output,
         "output_granted": True,     # named by the user: an untrusted program may write it
@@ -104,3 +105,8 @@ def run_options(args):
         "budget_hint": "raise it with --budget",
         **size_options(args),
     }
+    try:
+        output_root(opts)               # a VS100 pattern that cannot name a frame
+    except ScriptRuntimeError as e:
+        raise UsageError(f"--output: {e.message}") from None
+    return opts

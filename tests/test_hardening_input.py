@@ -106,6 +106,21 @@ def test_impossible_limits_are_usage_errors(tmp_path, args):
     assert "Traceback" not in err
 
 
+@pytest.mark.parametrize("pattern", ["%", "f%q.xbm", "f%d%s.xbm"])
+def test_a_vs100_output_pattern_that_names_no_frame_is_a_usage_error(tmp_path, pattern):
+    """(Found by the long fuzz run: the error had no FILE:LINE:COL.)"""
+    prog = tmp_path / "v.s"
+    prog.write_text("initdisplay();\nflushdisplay();\n")
+    for args in (["--display", "vs100", f"--output={pattern}", str(prog)],
+                 ["--display", "vs100", f"--output={pattern}", "-"]):
+        rc, _, err = cli(args, stdin=prog.read_text())
+        assert rc == 2, err
+        assert err.startswith("script: usage error: --output: vs100: bad frame file "
+                              f"pattern {pattern!r}"), err
+    rc, _, err = cli(["--display", "vs100", f"--output={tmp_path}/f%03d.xbm", str(prog)])
+    assert rc == 0 and (tmp_path / "f001.xbm").is_file(), err
+
+
 @pytest.mark.parametrize("name,text", [("b.txt", "def f(): return 1\n"),
                                        ("folder", None), ("missing.py", None)])
 def test_builtins_that_are_not_a_python_module_are_usage_errors(tmp_path, name, text):
