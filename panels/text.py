@@ -57,8 +57,10 @@ def status_lines(sess, scene):
     if sess.error is not None:
         lines.append(_t("Stopped by an error"))
     elif sess.roots:
-        lines.append(_t("%d of %d play(s) running, frame %d (cycle %d)")
-                     % (live, len(sess.roots), frame, sess.cycles_for(frame)))
+        begun = sum(top.plays for top in sess.rt.tops)   # the program's plays so far
+        state = _t("Play %d of the program running, frame %d (cycle %d)") if live else \
+            _t("Play %d of the program has stopped, frame %d (cycle %d)")
+        lines.append(state % (begun, frame, sess.cycles_for(frame)))
     else:
         lines.append(_t("Ran; no play is bound to the timeline"))
     if sess.rt.interrupted:
@@ -76,15 +78,15 @@ def untrusted_lines(sess, trust_from_ui=True):
         return []
     import os
     names = ", ".join(sorted({os.path.basename(p) for p in skipped}))
-    lines = [f"This program needs the Python built-ins of {names}",
-             f"(in {os.path.dirname(skipped[0]) or '.'}), which were not loaded:",
-             "the file was opened with Auto Run Python Scripts off, so",
-             "its Python code is not trusted and the program stopped."]
+    lines = [_t("This program needs the Python built-ins of %s") % names,
+             _t("(in %s), which were not loaded:") % (os.path.dirname(skipped[0]) or "."),
+             _t("the file was opened with Auto Run Python Scripts off, so"),
+             _t("its Python code is not trusted and the program stopped.")]
     if trust_from_ui:
-        lines.append("If you trust this file, press Run Program: it runs as yours.")
+        lines.append(_t("If you trust this file, press Run Program: it runs as yours."))
     else:
-        lines.append("If you trust this file, turn on Trust Programs Run from the UI")
-        lines.append("in the add-on's preferences, then press Run Program.")
+        lines.append(_t("If you trust this file, turn on Trust Programs Run from the UI"))
+        lines.append(_t("in the add-on's preferences, then press Run Program."))
     return lines
 
 
@@ -108,17 +110,19 @@ def log_tail(sess, n=LOG_LINES, without_error=False):
     return log[-n:] if n else log
 
 
-def event_lines(sess):
-    """``(depth, text)`` of every instance of the event tree, depth first."""
+def event_lines(sess, with_state=False):
+    """``(depth, text)`` of every instance of the event tree, depth first
+    (``with_state``: ``(depth, text, stopped)``)."""
     if sess is None:
         return []
     rows = []
     for depth, name, t, stopped, rate, eff, waiting in sess.event_rows():
         if stopped:
-            rows.append((depth, f"{name}  stopped"))
-            continue
-        speed = f"rate={rate:g}" if eff == rate else f"rate={rate:g} (x{eff:g})"
-        rows.append((depth, f"{name}  t={t:g}  {speed}  msgs={waiting}"))
+            text = _t("%s  stopped") % name
+        else:
+            speed = _t("rate=%g") % rate if eff == rate else _t("rate=%g (x%g)") % (rate, eff)
+            text = _t("%s  t=%g  %s  msgs=%d") % (name, t, speed, waiting)
+        rows.append((depth, text, stopped) if with_state else (depth, text))
     return rows
 
 
@@ -129,19 +133,19 @@ def describe(value):
     if isinstance(value, str):
         return '"' + value.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
     if value is None:
-        return "(unset)"
+        return _t("(unset)")
     if isinstance(value, tuple):
-        return "vector (" + ", ".join(f"{c:g}" for c in value) + ")"
+        return _t("vector (%s)") % ", ".join(f"{c:g}" for c in value)
     if isinstance(value, dict):
-        return f"array of {len(value)}"
+        return _t("array of %d") % len(value)
     if isinstance(value, _events.Instance):
-        return (f"event {value.script.name} stopped" if value.dead
-                else f"event {value.script.name} t={value.t:g}")
+        return (_t("event %s stopped") % value.script.name if value.dead
+                else _t("event %s t=%g") % (value.script.name, value.t))
     try:
         n = len(value)
     except TypeError:
         return type(value).__name__
-    return f"track, {n} mark{'s' if n != 1 else ''}"
+    return _t("track, %d mark") % n if n == 1 else _t("track, %d marks") % n
 
 
 def global_lines(sess):
@@ -163,7 +167,7 @@ def _lines_box(layout, lines, alert=False):
     col = box.column(align=True)
     col.alert = alert
     for line in lines:
-        col.label(text=line.replace("\t", "    "))
+        col.label(text=line.replace("\t", "    "), translate=False)
     return box
 
 
@@ -210,7 +214,7 @@ class TEXT_PT_script_run(_ScriptTab, Panel):
             layout.label(text="Open or create a text to run it")
             return
         for line in status_lines(sess, scene):
-            layout.label(text=line)
+            layout.label(text=line, translate=False)
         # the preferences are looked at only when there is something to say
         why = untrusted_lines(sess) and untrusted_lines(sess, _trust_from_ui(context))
         if why:
@@ -234,10 +238,11 @@ def rate_line(sess):
 
 
 def _rate_row(layout, sess):
-    layout.label(text=rate_line(sess))
+    layout.label(text=rate_line(sess), translate=False)
     row = layout.row(align=True)
     for label, rate, icon in _program_rate.PRESETS:
-        op = row.operator("script_anim.program_rate", text=_t(label), icon=icon)
+        op = row.operator("script_anim.program_rate", text=_t(label), icon=icon,
+                          translate=False)
         op.text = sess.text_name or sess.key
         op.rate = rate
 
@@ -250,17 +255,17 @@ class TEXT_PT_script_events(_ScriptTab, Panel):
     def draw(self, context):
         layout = self.layout
         sess = session_of_text(getattr(context.space_data, "text", None))
-        rows = event_lines(sess)
+        rows = event_lines(sess, with_state=True)
         if sess is not None and sess.rt is not None:
             _rate_row(layout, sess)
         col = layout.column(align=True)
         if not rows:
             col.label(text="No events")
-        for depth, line in rows:
+        for depth, line, stopped in rows:
             row = col.row(align=True)
             if depth:
                 row.separator(factor=2.0 * depth)
-            row.label(text=line, icon="DOT" if "stopped" not in line else "X")
+            row.label(text=line, icon="X" if stopped else "DOT", translate=False)
         glob = global_lines(sess)
         if glob:
             layout.label(text="Globals")

@@ -57,18 +57,26 @@ class Layout:
     def _icon(self, icon):
         assert icon in ICONS, f"unknown icon {icon!r}"
 
-    def label(self, text="", icon="NONE"):
+    @staticmethod
+    def _params(fn, kw):
+        known = bpy.types.UILayout.bl_rna.functions[fn].parameters.keys()
+        assert not set(kw) - set(known), f"UILayout.{fn} has no {set(kw) - set(known)}"
+
+    def label(self, text="", icon="NONE", **kw):
         self._icon(icon)
+        self._params("label", kw)
         self.log.append(("label", text, self.alert))
 
     def prop(self, data, prop, text=None, icon="NONE", **_kw):
         self._icon(icon)
+        self._params("prop", _kw)
         assert prop in data.bl_rna.properties, f"{data!r} has no property {prop!r}"
         getattr(data, prop)
         self.log.append(("prop", prop, text))
 
     def operator(self, idname, text=None, icon="NONE", **_kw):
         self._icon(icon)
+        self._params("operator", _kw)
         module, _, name = idname.partition(".")
         assert name in dir(getattr(bpy.ops, module)), f"operator {idname} is not registered"
         props = getattr(getattr(bpy.ops, module), name).get_rna_type().properties.keys()
@@ -129,10 +137,27 @@ def test_run_button_runs_the_edited_text_and_binds_its_plays(addon, panels):
         assert bpy.ops.script_anim.run_text() == {"FINISHED"}
     sess = S.SESSIONS["count.s"]
     assert panels.log_tail(sess) == ["hello 5", "t=0"]
-    assert panels.status_lines(sess, scene)[0].startswith("1 of 1 play(s) running, frame 1")
+    assert panels.status_lines(sess, scene)[0].startswith("Play 1 of the program running, "
+                                                          "frame 1")
     scene.frame_set(4)
     assert panels.log_tail(sess)[-1] == "t=3"
     assert panels.log_tail(sess, 2) == ["t=2", "t=3"]
+
+
+def test_the_status_counts_the_programs_plays_across_seeks(addon, panels):
+    scene = bpy.context.scene
+    scene.frame_set(1)
+    text = new_text("three.s", "script s() { if (t == 4) stop; }\n"
+                               "for (i = 0; i < 3; i++) play s();\nprint(\"end\\n\");\n")
+    sess = S.run_text(text, scene)
+    for frame, line in ((2, "Play 1 of the program running, frame 2 (cycle 2)"),
+                        (8, "Play 2 of the program running, frame 8 (cycle 8)"),
+                        (13, "Play 3 of the program running, frame 13 (cycle 13)"),
+                        (4, "Play 1 of the program running, frame 4 (cycle 4)"),
+                        (30, "Play 3 of the program has stopped, frame 30 (cycle 30)")):
+        scene.frame_set(frame)
+        assert sess.error is None
+        assert panels.status_lines(sess, scene)[0] == line
 
 
 def test_running_again_replaces_the_previous_run(addon):

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import itertools
 
-from ..memory import INSTANCE_BYTES
+from ..memory import INSTANCE_BYTES, dict_bytes
 
 _serial = itertools.count(1)
 
@@ -202,11 +202,20 @@ def _child_done(stack):
         return
 
 
-def held_bytes(root):
+def held_bytes(root, memory=None):
     """The memory budget's estimate of the live instances under ``root`` and
-    of the messages waiting for them."""
-    return sum(inst.script.size + (sum(m.size for m in inst.inbox) if inst.inbox else 0)
-               for inst, _ in walk(root))
+    of the messages waiting for them; with ``memory``, their arrays (restored
+    copies) are kept by it too."""
+    total = 0
+    for inst, _ in walk(root):
+        total += inst.script.size
+        if inst.inbox:
+            total += sum(m.size for m in inst.inbox)
+        if memory is not None:
+            for v in inst.m:
+                if v.__class__ is dict:
+                    memory.keep(v, dict_bytes(v))
+    return total
 
 
 def start(parent, script, *args):

@@ -35,7 +35,7 @@ from ..devices import output_root
 from . import data, events
 from .fileaccess import FileAccess
 from ..memory import DEFAULT_MEMORY, DEFAULT_OUTPUT, NODE_BYTES, Budget, OutputBudget, \
-    array_bytes, track_bytes
+    array_bytes, arrays_kept, strings_kept, track_bytes
 from .signals import Signals
 from .clock import Clock
 from .timeline import TopLevel
@@ -119,11 +119,13 @@ class Runtime(Signals):
         self.descriptions = {}       # (filename, line, col) -> "sqrt()"
         self.subscripts = {}         # (filename, line, col) -> an array index's names
         self.watchdog = Watchdog()
-        self.memory = Budget(self.options.get("memory", DEFAULT_MEMORY))
-        self.output_budget = OutputBudget(self.options.get("output_limit", DEFAULT_OUTPUT))
+        opt = self.options.get
+        self.memory = Budget(opt("memory", DEFAULT_MEMORY), opt("memory_hint"))
+        self.output_budget = OutputBudget(opt("output_limit", DEFAULT_OUTPUT))
         self.tops = []               # Blender: top levels bound to the timeline
         self.suspend_plays = False   # Blender: a play suspends the top level
         self._statement_left = None  # the terminal: a statement's time left at its play
+        self._play_at = None         # (code, lasti) of the last play (see _translate)
         self.frames_played = 0
         self.clock = Clock()         # frame(), the program rate (SPEC §15)
         self.current_dir = None
@@ -151,10 +153,12 @@ class Runtime(Signals):
                  _S_fmod=_fmod, _S_pow=math.pow, _S_arm=self._arm,
                  _S_start=events.start, _S_stop=_stop, _S_play=self._play,
                  _S_kill=events.Instance.kill)
-        G.update(data.HELPERS)
+        G.update(data.HELPERS, **{names.helper("array"): arrays_kept(data.make_array, self.memory)})
 
     def _bind(self, b):
-        self.G[names.builtin(b.name)] = types.MethodType(b.fn, self) if b.rt else b.fn
+        fn = types.MethodType(b.fn, self) if b.rt else b.fn
+        self.G[names.builtin(b.name)] = strings_kept(fn, self.memory, b.name) \
+            if b.returns in ("s", "a") else fn
 
     def add_builtin(self, b):
         """Add a session-only built-in (user Python built-ins, the UI layer)."""
@@ -245,15 +249,10 @@ class Runtime(Signals):
         return Track(name)
 
     def search_dirs(self):
-        dirs = []
-        if self.current_dir:
-            dirs.append(Path(self.current_dir))
-        for p in self.options.get("path", []) or []:
-            dirs.append(Path(p))
-        for p in os.environ.get("SCRIPT_PATH", "").split(os.pathsep):
-            if p:
-                dirs.append(Path(p))
-        return dirs
+        dirs = [Path(self.current_dir)] if self.current_dir else []
+        dirs += [Path(p) for p in self.options.get("path", []) or []]
+        return dirs + [Path(p) for p in os.environ.get("SCRIPT_PATH", "").split(os.pathsep)
+                       if p]
 
     @property
     def globals(self):
@@ -401,6 +400,7 @@ class Runtime(Signals):
         at block ``pc`` once its tree has stopped."""
         root = events.start(None, script, *args)
         root.eff = self.clock.rate       # the program rate multiplies every root's
+        self._play_at = ((f := sys._getframe(1)).f_code, f.f_lasti)   # the play statement
         top.pc = pc
         if not self.suspend_plays:
             # the terminal: the statement's clock stops while its play runs
@@ -465,8 +465,10 @@ class Runtime(Signals):
 
     def _locate(self, err, exc):
         frames = self._script_frames(exc.__traceback__)
-        if frames and err.line is None:
-            frame, code, lasti = frames[-1]
+        # stopped between activations (the scheduler's loop): at the play it runs
+        at = frames[-1][1:] if frames else self._play_at
+        if at is not None and err.line is None:
+            code, lasti = at
             line, col = self._position(code, lasti)
             src = line_of(self.sources.get(code.co_filename, ""), line)
             err.located(code.co_filename, line, col, src)
@@ -478,8 +480,7 @@ class Runtime(Signals):
         try:
             return self._translate_located(e)
         except MemoryError:             # no memory left even for the message
-            err = ScriptRuntimeError("out of memory")
-            return err
+            return ScriptRuntimeError("out of memory")
 
     def _translate_located(self, e):
         frames = self._script_frames(e.__traceback__)
@@ -520,8 +521,8 @@ class Runtime(Signals):
             msg = f"internal error{where}: {type(e).__name__}: {e}"
         err = ScriptRuntimeError(msg)
         err.__cause__ = e
-        if not frames and self.sources:   # stopped between activations (Blender's
-            err.file = next(reversed(self.sources))   # cycle loop): the program's file
+        if not frames and self.sources and not self._play_at:   # a host's loop: the
+            err.file = next(reversed(self.sources))              # program's file
         return self._locate(err, e)
 
     # ------------------------------------------------------------ state
@@ -563,7 +564,7 @@ class Runtime(Signals):
     def _recount_memory(self, roots):
         """After a restore: what the tracks, objects and events hold now."""
         memory = self.memory
-        memory.set_events(sum(events.held_bytes(r) for r in roots))
+        memory.set_events(sum(events.held_bytes(r, memory) for r in roots))
         for key, value in self.G.items():
             if not key.startswith("v_"):
                 continue
