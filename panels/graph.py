@@ -16,7 +16,8 @@ import bisect
 import bpy
 from bpy.props import FloatProperty, PointerProperty
 
-from ..script_addon.bridge import fcurve_tracks as FT
+from ..script_addon.bridge.running import live_track
+from ..script_addon.bridge.track_paths import SPLINE
 from ..script_addon.bridge import track_tools as tools
 from ..script_addon.bridge import reports
 from ..script_addon.errors import ScriptError
@@ -116,7 +117,7 @@ class GRAPH_PT_script_track(bpy.types.Panel):
         if track is None:
             layout.label(text="The active F-curve is not a Script track")
             return
-        live = FT.live_track(context.scene, track.prog, track.name) is not None
+        live = live_track(context.scene, track.prog, track.name) is not None
         col = layout.column(align=True)
         col.label(text=f"{track.name}  ({track.prog})", icon="GRAPH")
         col.label(text=f"{track.kind.capitalize()}, {len(track)} marks of "
@@ -141,7 +142,7 @@ class GRAPH_PT_script_track(bpy.types.Panel):
         if after:
             box.label(text="...")
 
-        if track.kind == FT.SPLINE and track.nvalues:
+        if track.kind == SPLINE and track.nvalues:
             col = layout.column(align=True)
             if keys:
                 ui = context.window_manager.script_anim_track

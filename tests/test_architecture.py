@@ -20,11 +20,8 @@ from conftest import ROOT
 PACKAGES = ("script_addon", "operators", "panels")
 ROOT_MODULE = "__init__"            # the extension's root __init__.py
 
-#: The one cycle left for step two (fcurve_tracks is split then).
-STEP_TWO_CYCLES = [
-    ["script_addon.bridge.fcurve_tracks", "script_addon.bridge.session",
-     "script_addon.bridge.track_tools"],
-]
+#: No cycle is left (step two split fcurve_tracks and broke the last one).
+STEP_TWO_CYCLES = []
 #: Imports of the package's own modules inside functions: (module, imported).
 #: Allowed for good: the terminal reaches the bpy-only headless renderer only
 #: with ``--render`` (bpy is an optional heavy dependency).
@@ -33,19 +30,10 @@ LATE_IMPORTS_ALLOWED = {("script_addon.cli", "script_addon.bridge.headless"),
                         ("script_addon.farm.entry", "script_addon.bridge.farm_bake"),
                         ("script_addon.farm.worker", "script_addon.bridge.headless"),
                         ("script_addon.farm.worker", "script_addon.bridge.movie")}
-#: Left for step two: the fcurve_tracks/session/track_tools cycle, and the
-#: session and the runtime's play code (issue 11 rewrites them).
-STEP_TWO_LATE_IMPORTS = {
-    ("script_addon.bridge.session", "script_addon.runtime.events"),
-    ("script_addon.bridge.session", "script_addon.runtime.watchdog"),
-    ("script_addon.bridge.fcurve_tracks", "script_addon.bridge.session"),
-    ("script_addon.bridge.fcurve_tracks", "script_addon.bridge.track_tools"),
-    ("script_addon.bridge.track_tools", "script_addon.bridge.session"),
-    ("script_addon.runtime.interp", "script_addon.scene.model"),
-    ("script_addon.runtime.interp", "script_addon.tracks"),
-}
+#: Left for step two: none (the session and the runtime import at their tops).
+STEP_TWO_LATE_IMPORTS = set()
 MAX_LINES = 600
-STEP_TWO_LONG = {"script_addon/lang/compiler.py", "script_addon/bridge/fcurve_tracks.py"}
+STEP_TWO_LONG = {"script_addon/lang/compiler.py"}
 
 
 # ---------------------------------------------------------------------------
@@ -306,9 +294,6 @@ def test_the_builtins_depend_downward_only():
 #: asking script_addon/lang/names.py (step two: issue 11 rewrites them now).
 STEP_TWO_PREFIX_USERS = {
     "script_addon.lang.compiler",       # codegen
-    "script_addon.runtime.interp",      # the top level and snapshots
-    "script_addon.bridge.session",      # the setobj wrapper
-    "script_addon.bridge.fcurve_tracks",  # built-in wrappers, patch_checkpoints
 }
 
 

@@ -86,7 +86,7 @@ def test_the_continuation_is_a_small_record():
     top = rt.tops[0]
     assert isinstance(top.pc, int) and top.pc > 0 and not top.finished
     assert top.root is rt.roots[0]
-    (_, tops, _), _ = rt.snapshot()
+    tops = rt.snapshot().tops
     assert tops[0].pc == top.pc and tops[0].step is top.step    # code shared, not copied
     assert tops[0].root is not top.root and tops[0].root.t == top.root.t
 

@@ -182,7 +182,7 @@ def _check_program(name, source):
     for k in range(n):
         assert blender(sess, f0 + k) == states[k], (name, k)
     # the checkpoints hold where the top level stands (past its first play)
-    assert any(top.pc > 0 for k in sess._keys for top in sess.checkpoints[k][0][1])
+    assert any(top.pc > 0 for k in sess._keys for top in sess.checkpoints[k].tops)
     # so a backward seek into a later play restores one and runs at most
     # checkpoint_every - 1 cycles
     for k in (n - 2, n // 2, 1):

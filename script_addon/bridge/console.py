@@ -146,8 +146,7 @@ def run_statement(sess, text):
     try:
         # back to the top-level state, where the statement belongs
         if sess.done and 0 in sess.checkpoints:
-            rt.restore(sess.checkpoints[0])
-            sess.done = 0
+            sess.back_to(0)
         before = list(rt.tops)
         try:
             rt.run_source(text, FILENAME, offset)

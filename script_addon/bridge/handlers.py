@@ -19,7 +19,7 @@ only dispatches. No other module adds an application handler
        events are computed again);
     2. a Graph Editor edit (an update of an Action or a Scene, once no modal
        transform runs) is taken into the running tracks
-       (``fcurve_tracks.refresh_session``).
+       (``Session.refresh_tracks``).
 ``undo_post`` / ``redo_post``
     undo replaces Blender's data, so in this order:
     0. the sessions become those the scenes' bindings name (an undone Run is
@@ -53,8 +53,8 @@ import bpy
 from bpy.app.handlers import persistent
 
 from ..runtime.fileaccess import inside
-from . import (add_handler, fcurve_tracks as FT, remove_handler, session as S, ui_state,
-               ui_waits)
+from . import add_handler, remove_handler, session as S, ui_state, ui_waits
+from .track_edits import transforming
 
 
 # --------------------------------------------------------------------------
@@ -123,10 +123,10 @@ def on_depsgraph_update(scene, depsgraph=None):
     try:
         if depsgraph is not None and not _touches_animation(depsgraph):
             return
-        if FT.transforming():
+        if transforming():
             return
         for sess in S.sessions_of(scene):
-            FT.refresh_session(sess, reseek=True)
+            sess.refresh_tracks(reseek=True)
     except Exception as exc:  # noqa: BLE001 - never raise into Blender
         _report_tracks(exc)
 
@@ -204,7 +204,7 @@ def on_undo(*_args):
         print(f"Script: internal error while restoring controls: {type(e).__name__}: {e}")
     try:
         for sess in list(S.SESSIONS.values()):
-            FT.refresh_session(sess, reseek=True)
+            sess.refresh_tracks(reseek=True)
     except Exception as exc:  # noqa: BLE001
         _report_tracks(exc)
 

@@ -32,7 +32,7 @@ from __future__ import annotations
 import bpy
 from mathutils import Matrix, Quaternion
 
-from ..scene.model import JOINT, PARAMS, World
+from ..scene.model import JOINT, World
 from .constraints import apply_node
 from .meshdata import (MATERIAL, PROP_ADOPTED, PROP_BAKED, PROP_NAME, PROP_NODE,  # noqa: F401
                        PROP_PROGRAM, PROP_SHAPE, _alive, _remove_orphan_meshes, shape_mesh)
@@ -123,7 +123,6 @@ class BlenderWorld(World):
         self.key = key
         self.external = {}      # node id -> Script name of an adopted user object
         self.removed = set()    # Script names of adopted objects deleted by delobj
-        self.touched = None     # a set of (name, attribute) while recording (bake)
 
     @property
     def scene(self):
@@ -164,43 +163,6 @@ class BlenderWorld(World):
             if ext is not None:
                 self.removed.add(ext)
         super().delobj(name)
-
-    # ------------------------------------------------------------ recording
-    def record(self, on=True):
-        """Start (a fresh :attr:`touched` set) or stop recording which
-        (Script name, attribute) pairs ``setobj`` sets. Only while recording
-        does ``setobj`` cost more than the pure world's."""
-        if on:
-            self.touched = set()
-            self.setobj = self._setobj_recording
-        else:
-            self.__dict__.pop("setobj", None)
-        return self.touched
-
-    def setobj_builtin(self):
-        """The ``setobj`` built-in bound to this world, in one call: what
-        ``builtins/objects.py`` does through ``rt.world``, for the hot path
-        (a session binds it as its runtime's ``setobj``). Records while
-        :meth:`record` is on."""
-        world = self
-        set_node = self.set_node
-        params = PARAMS
-
-        def setobj(name, param, *values):
-            i = world._names.get(name)
-            node = world._nodes[i] if i is not None else world.lookup(name)
-            set_node(node, param, values)
-            touched = world.touched
-            if touched is not None:
-                touched.add((node.name, params[param][0]))
-            return 0.0
-        return setobj
-
-    def _setobj_recording(self, name, param, *values):
-        i = self._names.get(name)
-        node = self._nodes[i] if i is not None else self.lookup(name)
-        self.set_node(node, param, values)
-        self.touched.add((node.name, PARAMS[param][0]))
 
     # ------------------------------------------------------------ snapshots
     def snapshot(self):

@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import bisect
 import collections
+import os
 
 import bpy
 
@@ -41,9 +42,12 @@ from ..interface.waiting import WaitForInput
 from ..runtime import events as _events
 from ..runtime import timeline as _timeline
 from ..runtime.interp import Runtime
+from ..runtime.watchdog import Watchdog
 from . import camera as _camera
-from . import fcurve_tracks as _fcurve_tracks
 from .mirror import BlenderWorld, Mirror
+from .running import SESSIONS, sessions_of  # noqa: F401  (the registry, also S.SESSIONS)
+from .track_edits import first_cycle, transforming
+from .track_factory import attach as _attach_tracks
 
 CHECKPOINT_EVERY = 20          # cycles between checkpoints
 LOG_LINES = 2000
@@ -51,14 +55,12 @@ LOG_WIDTH = 4096               # longer lines (and unfinished ones) wrap: bounde
 PROP_SESSIONS = "script_sessions"
 BUDGET_HINT = "raise it in Edit > Preferences > Add-ons > Script > Time Budget"
 
-SESSIONS: dict = {}            # program key -> Session
 _WATCHDOG = []
 
 
 def _watchdog():
     """The runaway guard shared by the sessions (made on first use)."""
     if not _WATCHDOG:
-        from ..runtime.watchdog import Watchdog
         _WATCHDOG.append(Watchdog())
     return _WATCHDOG[0]
 
@@ -142,12 +144,9 @@ class Session:
         rt.watchdog = _watchdog()
         self.world = BlenderWorld(find_data=rt.find_data, scene=self.scene, key=self.key)
         rt.world = self.world
-        # the hot path: setobj straight into this world (same behaviour)
-        rt.G["b_setobj"] = self.world.setobj_builtin()
         rt.suspend_plays = True       # a play suspends the top level (SPEC §6)
-        _fcurve_tracks.attach(self, rt)   # track globals are F-curves
+        _attach_tracks(self, rt)      # track globals are F-curves
         rt.options["mute_display"] = lambda: self._muted  # re-run cycles draw nothing
-        import os
         if self.path:
             rt.current_dir = os.path.dirname(os.path.abspath(self.path))
         elif bpy.data.filepath:       # a Text kept in a saved .blend: the file's folder
@@ -231,7 +230,6 @@ class Session:
         return True
 
     def _load_user_builtins(self):
-        import os
         dirs = [self.rt.current_dir] if self.rt.current_dir else []
         dirs += os.environ.get("SCRIPT_PATH", "").split(os.pathsep)
         dirs += list(self.options.get("path") or [])
@@ -249,11 +247,72 @@ class Session:
             if self.echo_err is None:
                 print(e.format())
 
-    # ------------------------------------------------------------- seeking
+    # --------------------------------------------------------- checkpoints
     def _checkpoint(self):
+        """Keep a snapshot of the state after ``done`` cycles."""
         if self.done not in self.checkpoints:
             self.checkpoints[self.done] = self.rt.snapshot()
             bisect.insort(self._keys, self.done)
+
+    def back_to(self, cycle):
+        """The one restore path (seeks, waits, edits, the console): restore
+        the last checkpoint at or before ``cycle`` cycles; True if it did."""
+        if not self._keys:
+            return False
+        i = bisect.bisect_right(self._keys, cycle) - 1
+        k = self._keys[max(i, 0)]
+        self.rt.restore(self.checkpoints[k])
+        self.done = k
+        return True
+
+    def invalidate(self, after=0):
+        """Forget checkpoints past ``after`` cycles (tracks or program edited);
+        the program may then end elsewhere."""
+        if self.length is not None and after < self.length:
+            self.length = None
+        for k in [k for k in self._keys if k > after]:
+            del self.checkpoints[k]
+        self._keys = [k for k in self._keys if k <= after]
+
+    # ------------------------------------------------------- track edits
+    def refresh_tracks(self, reseek=True):
+        """Take in the edits of the F-curves of every track of this run and
+        recompute what they changed (:meth:`take_edits`); ``reseek`` shows the
+        current frame again. Returns the ``(track, edit)`` pairs."""
+        factory = self.rt.track_factory if self.rt is not None else None
+        if factory is None or not hasattr(factory, "tracks"):
+            return []
+        edits = []
+        for track in list(factory.tracks.values()):
+            edit = track.refresh()
+            if edit:
+                edits.append((track, edit))
+        if edits:
+            self.take_edits(edits, reseek)
+        return edits
+
+    def take_edits(self, edits, reseek=True):
+        """The user edited tracks (``(track, edit)`` pairs): a track the top
+        level read runs the program again; otherwise every checkpoint's copy
+        of each track takes the edit, the checkpoints from the first affected
+        cycle go, the state goes back to the last valid one, and (``reseek``)
+        the current frame is shown again."""
+        if self.rt is None or self.paused or SESSIONS.get(self.key) is not self:
+            return
+        if any(track.read_in_top for track, _ in edits):
+            self.run()                 # the top level read the track: run it again
+            return
+        after = min(first_cycle(track, edit) for track, edit in edits)
+        for track, edit in edits:
+            for snap in self.checkpoints.values():
+                snap.edit_track(track.name, edit.apply_to, live=track)
+        self.invalidate(after)
+        if self.done > after and self.back_to(after):
+            self._needs_full = True
+        if reseek and self.scene is not None:
+            self._seek(self.scene.frame_current)
+
+    # ------------------------------------------------------------- seeking
 
     def cycles_for(self, frame):
         return max(0, int(frame) - self.frame0 + 1)
@@ -263,20 +322,25 @@ class Session:
 
         Backward, it restores the nearest checkpoint at or before ``frame``
         and runs forward from there. With ``sync=False`` Blender is not
-        touched (the next synced seek writes everything)."""
+        touched (the next synced seek writes everything). It first ends the
+        top level's hold on the tracks and takes in Graph Editor edits."""
         if self.rt is None or self.paused:
             return False
-        _fcurve_tracks.before_seek(self)   # take in Graph Editor edits first
+        factory = self.rt.track_factory
+        if factory is not None and getattr(factory, "top_level", False):
+            factory.begin_play()           # pinned tracks take writes again
+        if not transforming():
+            self.refresh_tracks(reseek=False)
+            if self.rt is None or self.paused:
+                return False
+        return self._seek(frame, sync)
+
+    def _seek(self, frame, sync=True):
+        """:meth:`seek` without taking edits in (edits themselves seek so)."""
         target = self.cycles_for(frame)
         if self.waiting is not None:       # a wait holds the program at its cycle
             target = min(target, self.waiting.cycle)
-        restored = False
-        if target < self.done:
-            i = bisect.bisect_right(self._keys, target) - 1
-            k = self._keys[max(i, 0)]
-            self.rt.restore(self.checkpoints[k])
-            self.done = k
-            restored = True
+        restored = target < self.done and self.back_to(target)
         ok = True
         try:
             if self.done < target:
@@ -333,10 +397,7 @@ class Session:
         The output of the waiting cycle up to the wait is not printed again."""
         self.waiting = wait
         self.high = max(self.high, wait.cycle + 1)
-        i = bisect.bisect_right(self._keys, wait.cycle) - 1
-        k = self._keys[max(i, 0)]
-        self.rt.restore(self.checkpoints[k])
-        self.done = k
+        self.back_to(wait.cycle)
         try:
             self.rt.call_guarded(self._cycles, wait.cycle)
         except ScriptError as e:
@@ -365,15 +426,6 @@ class Session:
             self.seek(self.frame0 + limit, sync=False)
         return None if self.error is not None else self.length
 
-    def invalidate(self, after=0):
-        """Forget checkpoints past ``after`` cycles (tracks or program edited);
-        the program may then end elsewhere."""
-        if self.length is not None and after < self.length:
-            self.length = None
-        for k in [k for k in self._keys if k > after]:
-            del self.checkpoints[k]
-        self._keys = [k for k in self._keys if k <= after]
-
     # ------------------------------------------------------------- control
     def stop(self):
         """The Stop button: interrupt() becomes true for the running plays (the
@@ -401,10 +453,9 @@ class Session:
 
     def event_rows(self):
         """(depth, script name, t, stopped) of every instance, for the panel."""
-        from ..runtime.events import walk
         rows = []
         for root in self.roots:
-            for inst, depth in walk(root):
+            for inst, depth in _events.walk(root):
                 rows.append((depth, inst.script.name, inst.t, inst.dead))
             if root.dead:
                 rows.append((0, root.script.name, root.t, True))
@@ -416,7 +467,6 @@ class Session:
         if scene is None:
             return
         data = dict(scene.get(PROP_SESSIONS, {}))
-        import os
         data[self.key] = {"text": self.text_name, "path": self.path,
                           "frame0": self.frame0, "bound": int(self.bound),
                           "search_path": self.options.get("saved_search_path",
@@ -455,7 +505,6 @@ def run_file(path, scene=None, trusted=True, options=None, budget=None, frame0=N
              echo=None, echo_err=None):
     """Run a ``.s`` file as a program bound to ``scene`` (``frame0`` as for
     :func:`run_text`); ``echo``/``echo_err`` also get its output and errors."""
-    import os
     scene = scene or bpy.context.scene
     path = os.path.abspath(path)
     with open(path, encoding="utf-8") as f:
@@ -476,11 +525,6 @@ def _replace(key, session):
     SESSIONS[key] = session
     session.run()
     return session
-
-
-def sessions_of(scene):
-    name = scene.name
-    return [s for s in SESSIONS.values() if s.scene_name == name]
 
 
 def clear():

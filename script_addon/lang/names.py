@@ -83,3 +83,9 @@ def variables(namespace) -> dict:
     """The Script variables of a compiled program's ``namespace``, by Script name."""
     n = len(VAR)
     return {k[n:]: v for k, v in namespace.items() if k.startswith(VAR)}
+
+
+def variables_of(namespace) -> dict:
+    """The Script variables of ``namespace`` under their generated names (a
+    snapshot keeps them so, to put them back in one ``update``)."""
+    return {k: v for k, v in namespace.items() if k.startswith(VAR)}

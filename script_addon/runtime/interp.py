@@ -32,11 +32,14 @@ from ..lang.compiler import Compiler, stack_depth
 from ..lang.parser import parse
 from ..lang.symbols import CONSTANTS, Symbols
 from ..devices import output_root
+from ..scene.model import World
+from ..tracks import Track
 from . import data, events
 from .fileaccess import FileAccess
 from ..memory import DEFAULT_MEMORY, DEFAULT_OUTPUT, NODE_BYTES, Budget, OutputBudget, \
     array_bytes, track_bytes
 from .signals import Signals
+from .snapshot import Snapshot, keep_live_tracks, prime_copies
 from .timeline import TopLevel
 from .userlib import USER_BUILTINS, load_user_builtins
 from . import watchdog as _watchdog
@@ -165,6 +168,18 @@ class Runtime(Signals):
         self.builtins.add(b)
         self._bind(b)
 
+    def wrap_builtin(self, name, wrap):
+        """Replace the built-in ``name`` for this session by ``wrap(fn)``, where
+        ``fn`` is what the program calls now (bound to the session): a host's
+        way to watch or speed up a built-in. Returns False when there is no
+        built-in ``name``. Compiled code calls the new function from then on."""
+        key = names.builtin(name)
+        fn = self.G.get(key)
+        if fn is None:
+            return False
+        self.G[key] = wrap(fn)
+        return True
+
     def load_builtins_file(self, path):
         """Load a user Python module of extra built-ins (trusted sessions only)."""
         if not self.trusted:
@@ -232,7 +247,6 @@ class Runtime(Signals):
     @property
     def world(self):
         if self._world is None:
-            from ..scene.model import World
             self._world = World()
         return self._world
 
@@ -243,7 +257,6 @@ class Runtime(Signals):
     def new_track(self, name):
         if self.track_factory is not None:
             return self.track_factory(name)
-        from ..tracks import Track
         return Track(name)
 
     def search_dirs(self):
@@ -309,7 +322,7 @@ class Runtime(Signals):
     def _install(self, unit):
         G = self.G
         for name, t in unit.new_globals.items():
-            key = "v_" + name
+            key = names.var(name)
             if key not in G:
                 if data.is_array(t):     # counted before it is made
                     self._hold_array(unit, key, name, t)
@@ -320,10 +333,10 @@ class Runtime(Signals):
             self.subscripts[(unit.filename, line, col)] = info
         exec(unit.code, G)               # defines f_*, _S_act_*, _S_new_*, _S_unit
         for layout in unit.scripts:
-            G["s_" + layout.name] = events.ScriptDef(
-                layout.name, G.pop("_S_act_" + layout.name), G.pop("_S_new_" + layout.name),
-                layout, self.memory)
-        self._unit = G.pop("_S_unit")
+            G[names.script(layout.name)] = events.ScriptDef(
+                layout.name, G.pop(names.activation(layout.name)),
+                G.pop(names.creation(layout.name)), layout, self.memory)
+        self._unit = G.pop(names.UNIT)
 
     def _hold_array(self, unit, key, name, t):
         try:
@@ -526,31 +539,22 @@ class Runtime(Signals):
 
     # ------------------------------------------------------------ state
     def snapshot(self):
-        """A deep copy of the program state: globals, the top levels bound to
-        the timeline (where each stands, its play's event tree), the world."""
-        user = {k: v for k, v in self.G.items() if k.startswith("v_")}
+        """A :class:`.snapshot.Snapshot`: deep copies of the program state
+        (globals, the top levels bound to the timeline: where each stands, its
+        play's event tree; the viewing state) and the world's snapshot."""
+        user = names.variables_of(self.G)
         memo = {}
-        self._prime(user, self.roots, memo)
-        state = copy.deepcopy((user, self.tops, self.view), memo)
+        prime_copies(user, self.roots, memo)
+        user, tops, view = copy.deepcopy((user, self.tops, self.view), memo)
         world = self._world.snapshot() if self._world is not None and \
             hasattr(self._world, "snapshot") else None
-        return state, world
+        return Snapshot(user, tops, view, world)
 
     def restore(self, snap):
-        (user, tops, view), world = snap
-        # tracks keep their identity (a Blender track is its F-curves): the live
-        # track takes the snapshot's marks, and references to it stay references
-        memo = {}
-        for key, value in user.items():
-            live = self.G.get(key)
-            pairs = zip(data.tracks_in(value), data.tracks_in(live)) \
-                if value.__class__ is dict else [(value, live)]
-            for value, live in pairs:      # a track, or the tracks of a track array
-                if value is not live and hasattr(value, "assign") and hasattr(live, "assign"):
-                    if live.marks() != value.marks() or live.nvalues != value.nvalues:
-                        live.assign(value)
-                    memo[id(value)] = live
-        self._prime(user, [top.root for top in tops if top.root is not None], memo)
+        """Go back to the state of ``snap`` (a :class:`.snapshot.Snapshot`)."""
+        user, tops, view, world = snap.variables, snap.tops, snap.view, snap.world
+        memo = keep_live_tracks(user, self.G)
+        prime_copies(user, [top.root for top in tops if top.root is not None], memo)
         user, tops, view = copy.deepcopy((user, tops, view), memo)
         self.G.update(user)
         self.tops = tops
@@ -563,9 +567,7 @@ class Runtime(Signals):
         """After a restore: what the tracks, objects and events hold now."""
         memory = self.memory
         memory.set_events(sum(events.held_bytes(r) for r in roots))
-        for key, value in self.G.items():
-            if not key.startswith("v_"):
-                continue
+        for value in names.variables(self.G).values():
             if hasattr(value, "marks") and hasattr(value, "nvalues"):
                 memory.set(id(value), track_bytes(value))
             elif value.__class__ is dict:          # a track array
@@ -573,15 +575,6 @@ class Runtime(Signals):
                     memory.set(id(t), track_bytes(t))
         if self._world is not None:
             memory.set("objects", len(self._world) * NODE_BYTES)
-
-    @staticmethod
-    def _prime(user, roots, memo):
-        """Fast copies of the plain arrays of globals and script memories."""
-        values = list(user.values())
-        for root in roots:
-            for inst, _ in events.walk(root):
-                values.extend(inst.m)
-        data.prime_copies(values, memo)
 
     def close(self):
         """End of session: close the display device."""

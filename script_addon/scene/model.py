@@ -77,6 +77,7 @@ class World:
         self.dirty: set = set()       # ids whose transform/visibility/colour changed
         self._events: list = []
         self.contact = None           # the last objcollision hit (meshcollision.Contact)
+        self.touched = None           # (name, attribute) pairs setobj set, while recording
 
     # ----------------------------------------------------------- lookup
     def __contains__(self, name) -> bool:
@@ -397,9 +398,23 @@ class World:
         self._event("reparented", node, parent=parent.id if parent else None)
 
     def setobj(self, name, param, *values):
-        """Set a parameter of an object (see :data:`PARAMS`)."""
+        """Set a parameter of an object (see :data:`PARAMS`): the one path of
+        the ``setobj`` built-in, in the terminal and in Blender. While
+        :meth:`record` is on, the (Script name, attribute) pair is kept."""
         i = self._names.get(name)
-        self.set_node(self._nodes[i] if i is not None else self.lookup(name), param, values)
+        node = self._nodes[i] if i is not None else self.lookup(name)
+        self.set_node(node, param, values)
+        touched = self.touched
+        if touched is not None:
+            touched.add((node.name, PARAMS[param][0]))
+
+    def record(self, on=True):
+        """Start (a fresh :attr:`touched` set) or stop recording which
+        (Script name, attribute) pairs ``setobj`` sets (a bake keys those);
+        returns the set."""
+        touched = self.touched
+        self.touched = set() if on else None
+        return self.touched if on else touched
 
     def set_node(self, node, param, values):
         """:meth:`setobj` of ``node`` itself; ``values`` is a tuple."""
