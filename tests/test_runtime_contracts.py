@@ -120,3 +120,13 @@ def test_a_plain_track_copy_is_what_a_snapshot_holds():
     rt.G["v_px"].insert(1.0, (2.0,))
     snap = rt.snapshot()
     assert snap.track("px").marks() == t.marks()
+
+
+def test_a_big_container_is_weighed_by_a_sample(monkeypatch):
+    from script_addon.runtime import snapshot
+    rows = {float(i): (float(i), float(i) * 2.0, "x" * (i % 7)) for i in range(3000)}
+    estimate = deep_size(rows)
+    monkeypatch.setattr(snapshot, "SAMPLE", 10 ** 9)        # weigh every item
+    exact = deep_size(rows)
+    assert exact > 3000 * (64 + 3 * 24)
+    assert abs(estimate - exact) < 0.2 * exact

@@ -4,8 +4,8 @@ Owns :class:`Curve` (what an F-curve holds, as Blender stores it),
 :func:`read_curve` / :func:`write_curve` (``foreach_get`` / ``foreach_set``,
 the selection kept with the keyframes), the flat and accmotion handles, and
 the enum values of handle types and interpolations. It knows nothing of
-tracks, programs or sessions; ``bridge/bake.py`` and the track modules use
-it.
+tracks, programs or sessions; the track modules (``fcurve_track``,
+``track_displays``) use it.
 """
 
 from __future__ import annotations

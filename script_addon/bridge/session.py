@@ -49,7 +49,8 @@ from .running import SESSIONS, sessions_of  # noqa: F401  (the registry, also S.
 from .track_edits import first_cycle, transforming
 from .track_factory import attach as _attach_tracks
 
-CHECKPOINT_EVERY = 20          # cycles between checkpoints
+CHECKPOINT_EVERY = 20          # cycles between checkpoints (at first: see _checkpoint)
+CHECKPOINT_MEMORY = 256 * 2 ** 20   # bytes the checkpoints of one session may hold
 LOG_LINES = 2000
 LOG_WIDTH = 4096               # longer lines (and unfinished ones) wrap: bounded log
 PROP_SESSIONS = "script_sessions"
@@ -83,7 +84,7 @@ class Session:
 
     def __init__(self, key, scene, source="", filename=None, text_name="", path="",
                  trusted=True, options=None, budget=None, frame0=None,
-                 checkpoint_every=None, echo=None, echo_err=None):
+                 checkpoint_every=None, echo=None, echo_err=None, checkpoint_memory=None):
         self.key = key
         self.scene_name = scene.name
         self.source = source
@@ -106,6 +107,7 @@ class Session:
         self._frame0 = frame0         # fixed frame of cycle 0 (a resumed binding)
         self.frame0 = scene.frame_start if frame0 is None else int(frame0)
         self.checkpoint_every = max(1, int(checkpoint_every or CHECKPOINT_EVERY))
+        self.checkpoint_memory = int(checkpoint_memory or CHECKPOINT_MEMORY)
         self.cycles_run = 0           # every cycle ever run (the cost of seeks)
         self._needs_full = False      # pure state changed without a sync
         self.done = 0                 # cycles run in the current state
@@ -249,10 +251,30 @@ class Session:
 
     # --------------------------------------------------------- checkpoints
     def _checkpoint(self):
-        """Keep a snapshot of the state after ``done`` cycles."""
-        if self.done not in self.checkpoints:
-            self.checkpoints[self.done] = self.rt.snapshot()
-            bisect.insort(self._keys, self.done)
+        """Keep a snapshot of the state after ``done`` cycles. Past the
+        memory budget the spacing doubles and the checkpoints off the new
+        spacing go (checkpoint 0 always stays): every seek still costs at most
+        ``checkpoint_every - 1`` cycles from the checkpoint before it."""
+        if self.done in self.checkpoints:
+            return
+        self.checkpoints[self.done] = self.rt.snapshot()
+        bisect.insort(self._keys, self.done)
+        while self.checkpoint_bytes > self.checkpoint_memory and len(self._keys) > 1:
+            self.checkpoint_every *= 2
+            every = self.checkpoint_every
+            for k in [k for k in self._keys if k % every]:
+                del self.checkpoints[k]
+            self._keys = [k for k in self._keys if k % every == 0]
+
+    @property
+    def checkpoint_bytes(self):
+        """What the checkpoints hold (an upper bound, see Snapshot.nbytes)."""
+        return sum(snap.nbytes for snap in self.checkpoints.values())
+
+    def checkpoint_before(self, cycle):
+        """The cycles of the last checkpoint at or before ``cycle`` (-1: none)."""
+        i = bisect.bisect_right(self._keys, cycle) - 1
+        return self._keys[i] if i >= 0 else -1
 
     def back_to(self, cycle):
         """The one restore path (seeks, waits, edits, the console): restore
@@ -340,7 +362,13 @@ class Session:
         target = self.cycles_for(frame)
         if self.waiting is not None:       # a wait holds the program at its cycle
             target = min(target, self.waiting.cycle)
-        restored = target < self.done and self.back_to(target)
+        # backward: from the checkpoint at or before the target; forward: from
+        # the current state, unless that is checkpoint_every cycles or more
+        # away and a checkpoint is nearer (frames played before). Either way
+        # at most checkpoint_every - 1 cycles once the frames were played.
+        restored = (target < self.done or (target - self.done >= self.checkpoint_every
+                                           and self.checkpoint_before(target) > self.done)) \
+            and self.back_to(target)
         ok = True
         try:
             if self.done < target:
@@ -389,6 +417,7 @@ class Session:
                 self.high = self.done
             if self.done % every == 0:
                 self._checkpoint()
+                every = self.checkpoint_every     # the budget may space them out
 
     def _hold(self, wait):
         """A wait without an answer in cycle ``wait.cycle``: go back to the end
@@ -486,23 +515,25 @@ class Session:
 
 
 # ----------------------------------------------------------------- helpers
-def run_text(text, scene=None, trusted=True, options=None, budget=None, frame0=None):
+def run_text(text, scene=None, trusted=True, options=None, budget=None, frame0=None,
+             checkpoint_memory=None):
     """Run a Blender Text data-block as a program; replaces its previous run.
 
     ``frame0`` fixes the frame of cycle 0 (a resumed binding keeps its own);
-    by default it is the scene's ``frame_start``."""
+    by default it is the scene's ``frame_start``. ``checkpoint_memory``: the
+    bytes its checkpoints may hold (default :data:`CHECKPOINT_MEMORY`)."""
     scene = scene or bpy.context.scene
     key = text.name
     source = text.as_string()
     path = bpy.path.abspath(text.filepath) if text.filepath else ""
     session = Session(key, scene, source, filename=text.name, text_name=text.name,
                       path=path, trusted=trusted, options=options, budget=budget,
-                      frame0=frame0)
+                      frame0=frame0, checkpoint_memory=checkpoint_memory)
     return _replace(key, session)
 
 
 def run_file(path, scene=None, trusted=True, options=None, budget=None, frame0=None,
-             echo=None, echo_err=None):
+             echo=None, echo_err=None, checkpoint_memory=None):
     """Run a ``.s`` file as a program bound to ``scene`` (``frame0`` as for
     :func:`run_text`); ``echo``/``echo_err`` also get its output and errors."""
     scene = scene or bpy.context.scene
@@ -512,7 +543,7 @@ def run_file(path, scene=None, trusted=True, options=None, budget=None, frame0=N
     key = os.path.basename(path)
     session = Session(key, scene, source, filename=path, path=path, trusted=trusted,
                       options=options, budget=budget, frame0=frame0, echo=echo,
-                      echo_err=echo_err)
+                      echo_err=echo_err, checkpoint_memory=checkpoint_memory)
     return _replace(key, session)
 
 

@@ -105,42 +105,56 @@ def prime_copies(variables, roots, memo):
     data.prime_copies(values, memo)
 
 
+#: Containers longer than this are weighed by an even sample of their items.
+SAMPLE = 32
+
+
 def deep_size(root):
-    """The bytes of ``root`` and of everything it reaches, each object once
-    (``sys.getsizeof``; numpy arrays by their buffers), without recursion;
-    code, functions, script definitions and shapes are shared, not
-    counted."""
+    """An estimate of the bytes of ``root`` and of everything it reaches,
+    each object once (``sys.getsizeof``; numpy arrays by their buffers),
+    without recursion; code, functions, script definitions and shapes are
+    shared, not counted. A container of more than :data:`SAMPLE` items is
+    weighed by an even sample of them, scaled up (a world of 1,000 objects
+    costs as much to weigh as one of 32), so weighing a checkpoint costs
+    about what taking it does."""
     seen = set()
-    stack = [root]
-    total = 0
+    stack = [(root, 1.0)]
+    total = 0.0
     getsizeof = sys.getsizeof
     while stack:
-        obj = stack.pop()
+        obj, weight = stack.pop()
         i = id(obj)
         if i in seen or isinstance(obj, _SHARED):
             continue
         seen.add(i)
         cls = obj.__class__
         if cls is float or cls is str or cls is int or cls is bool or obj is None:
-            total += getsizeof(obj)
+            total += weight * getsizeof(obj)
             continue
         nbytes = getattr(obj, "nbytes", None)
         if cls.__module__ == "numpy" and isinstance(nbytes, int):
-            total += getsizeof(obj) if getattr(obj, "base", None) is None else nbytes
+            total += weight * (getsizeof(obj) if getattr(obj, "base", None) is None else nbytes)
             continue
-        total += getsizeof(obj)
+        total += weight * getsizeof(obj)
         if isinstance(obj, dict):
-            stack.extend(obj.keys())
-            stack.extend(obj.values())
+            items = list(obj.keys()) + list(obj.values())
         elif isinstance(obj, _CONTAINERS):
-            stack.extend(obj)
+            items = obj if cls is list or cls is tuple else list(obj)
         else:
+            items = []
             d = getattr(obj, "__dict__", None)
             if d is not None:
-                stack.append(d)
+                items.append(d)
             for c in cls.__mro__:
                 for k in c.__dict__.get("__slots__", ()):
                     v = getattr(obj, k, None)
                     if v is not None:
-                        stack.append(v)
-    return total
+                        items.append(v)
+        n = len(items)
+        if n > SAMPLE:
+            step = n / SAMPLE
+            w = weight * n / SAMPLE
+            stack.extend((items[int(j * step)], w) for j in range(SAMPLE))
+        else:
+            stack.extend((item, weight) for item in items)
+    return int(total)
