@@ -146,6 +146,8 @@ class Session:
         rt.watchdog = _watchdog()
         self.world = BlenderWorld(find_data=rt.find_data, scene=self.scene, key=self.key)
         rt.world = self.world
+        # the hot path: the built-in is the world's own setobj (the one path)
+        rt.wrap_builtin("setobj", lambda _builtin: self.world.setobj)
         rt.suspend_plays = True       # a play suspends the top level (SPEC §6)
         _attach_tracks(self, rt)      # track globals are F-curves
         rt.options["mute_display"] = lambda: self._muted  # re-run cycles draw nothing

@@ -77,8 +77,7 @@ def detachobj(rt, joint, obj):
          "rz rxyz sx sy sz sxyz visible color (clamped into the object's bounds).",
          GROUP)
 def setobj(rt, name, param, *values):
-    rt.world.setobj(name, param, *values)
-    return 0.0
+    return rt.world.setobj(name, param, *values)
 
 
 @builtin("getobj", "s s", "The value of a single-valued object parameter: px py "

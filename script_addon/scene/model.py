@@ -400,13 +400,16 @@ class World:
     def setobj(self, name, param, *values):
         """Set a parameter of an object (see :data:`PARAMS`): the one path of
         the ``setobj`` built-in, in the terminal and in Blender. While
-        :meth:`record` is on, the (Script name, attribute) pair is kept."""
+        :meth:`record` is on, the (Script name, attribute) pair is kept.
+        Returns 0.0, the built-in's value, so that a host may bind this method
+        as the built-in itself (a Blender session does: its hot path)."""
         i = self._names.get(name)
         node = self._nodes[i] if i is not None else self.lookup(name)
         self.set_node(node, param, values)
         touched = self.touched
         if touched is not None:
             touched.add((node.name, PARAMS[param][0]))
+        return 0.0
 
     def record(self, on=True):
         """Start (a fresh :attr:`touched` set) or stop recording which
