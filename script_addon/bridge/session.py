@@ -45,7 +45,7 @@ from ..runtime.interp import Runtime
 from ..runtime.watchdog import Watchdog
 from . import camera as _camera
 from .mirror import BlenderWorld, Mirror
-from .running import SESSIONS, sessions_of  # noqa: F401  (the registry, also S.SESSIONS)
+from .running import SESSIONS, factory_of, sessions_of  # noqa: F401  (also S.SESSIONS)
 from .track_edits import first_cycle, transforming
 from .track_factory import attach as _attach_tracks
 
@@ -270,7 +270,7 @@ class Session:
 
     @property
     def checkpoint_bytes(self):
-        """What the checkpoints hold (an upper bound, see Snapshot.nbytes)."""
+        """What the checkpoints hold (an estimate, see Snapshot.nbytes)."""
         return sum(snap.nbytes for snap in self.checkpoints.values())
 
     def checkpoint_before(self, cycle):
@@ -303,8 +303,8 @@ class Session:
         """Take in the edits of the F-curves of every track of this run and
         recompute what they changed (:meth:`take_edits`); ``reseek`` shows the
         current frame again. Returns the ``(track, edit)`` pairs."""
-        factory = self.rt.track_factory if self.rt is not None else None
-        if factory is None or not hasattr(factory, "tracks"):
+        factory = factory_of(self)
+        if factory is None:
             return []
         edits = []
         for track in list(factory.tracks.values()):

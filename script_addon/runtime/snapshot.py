@@ -71,8 +71,9 @@ class Snapshot:
 
     @property
     def nbytes(self):
-        """An upper bound of the bytes the snapshot holds (:func:`deep_size`;
-        immutable values it shares with the live program are counted too)."""
+        """An estimate of the bytes the snapshot holds (:func:`deep_size`;
+        immutable values it shares with the live program are counted too, so
+        it errs on the high side)."""
         if self._nbytes is None:
             self._nbytes = deep_size((self.variables, self.tops, self.view, self.world))
         return self._nbytes
