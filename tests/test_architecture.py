@@ -33,7 +33,7 @@ LATE_IMPORTS_ALLOWED = {("script_addon.cli", "script_addon.bridge.headless"),
 #: Left for step two: none (the session and the runtime import at their tops).
 STEP_TWO_LATE_IMPORTS = set()
 MAX_LINES = 600
-STEP_TWO_LONG = {"script_addon/lang/compiler.py"}
+STEP_TWO_LONG = set()
 
 
 # ---------------------------------------------------------------------------
@@ -292,9 +292,7 @@ def test_the_builtins_depend_downward_only():
 
 #: Modules that still spell a generated-name prefix themselves instead of
 #: asking script_addon/lang/names.py (step two: issue 11 rewrites them now).
-STEP_TWO_PREFIX_USERS = {
-    "script_addon.lang.compiler",       # codegen
-}
+STEP_TWO_PREFIX_USERS: set = set()
 
 
 def _spells_a_prefix(tree) -> bool:

@@ -145,8 +145,10 @@ def test_only_compat_touches_the_action_api():
     # the F-curve track code reaches F-curves through compat alone, so it runs
     # on 4.2's action.fcurves as on slotted actions (4.4+, 5.x)
     from conftest import ROOT
-    for rel in ("script_addon/bridge/fcurve_tracks.py", "script_addon/bridge/track_tools.py",
-                "operators/tracks.py", "operators/io_trk.py", "panels/graph.py"):
+    family = ("fcurve_tracks", "fcurve_track", "fcurve_io", "track_paths", "track_edits",
+              "track_factory", "track_lookup", "track_displays", "running", "track_tools")
+    for rel in [f"script_addon/bridge/{m}.py" for m in family] + [
+            "operators/tracks.py", "operators/io_trk.py", "panels/graph.py"]:
         text = (ROOT / rel).read_text()
         for api in (".fcurves", ".layers", "channelbag", "action_slot", ".slots"):
             assert api not in text, (rel, api)
