@@ -9,7 +9,7 @@
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/_env.sh"
 
-ALL=(lang tracks collision ik interface devices blender farm)
+ALL=(lang tracks collision ik interface devices blender checkpoints farm)
 if [ "$#" -gt 0 ]; then
     NAMES=("$@")
 else
