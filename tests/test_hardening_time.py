@@ -249,3 +249,88 @@ def test_a_timeout_between_activations_names_the_program():
         rt.call_guarded(host_loop)
     assert info.value.file == "prog.s" and "time budget of 5 s" in info.value.message
     assert info.value.format().startswith("prog.s: error: time budget")
+
+
+@pytest.fixture
+def guard():
+    """The real runaway guard, armed by the test; disarmed afterwards."""
+    wd = W.Watchdog()
+    yield wd
+    wd.disarm()
+
+
+def test_the_guard_waits_for_the_end_of_an_uninterrupted_block(guard):
+    from script_addon.uninterrupted import uninterrupted
+    done = []
+    try:
+        with uninterrupted():
+            guard.arm(0.01)
+            time.sleep(0.2)                   # the alarm comes, and waits
+            done.append("block")
+        time.sleep(1.0)                       # the timeout comes here, at once
+        done.append("after")
+    except ScriptTimeout:
+        guard.disarm()                        # as the runtime does once it is caught
+        done.append("stopped")
+    assert done == ["block", "stopped"]
+
+
+@pytest.mark.parametrize("where", ["vs100", "trk", "data"])
+def test_a_timeout_as_a_file_opens_leaves_no_file_unclosed(guard, monkeypatch, tmp_path,
+                                                            where):
+    """The instant between open() and ``with``: the timeout lands after the file
+    is closed (the fuzzing suite found "unclosed file" from a VS100 frame)."""
+    import builtins
+    import gc
+    import warnings
+    import numpy as np
+    from script_addon.devices import vs100
+    from script_addon.tracks import trkfile
+    module = {"vs100": vs100, "trk": trkfile, "data": files}[where]
+    opened = []
+
+    def late_open(*args, **kw):
+        f = builtins.open(*args, **kw)
+        opened.append(f)
+        guard.arm(0.01)
+        time.sleep(0.2)                       # the deadline passes as open() returns
+        return f
+    monkeypatch.setattr(module, "open", late_open, raising=False)
+    path = tmp_path / "f.txt"
+    path.write_text("trk\n1\n0 1\n")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        stopped = False
+        try:
+            if where == "vs100":
+                vs100.write_xbm(str(path), np.zeros((8, 8), bool))
+            elif where == "trk":
+                trkfile.read_trk(str(path))
+            else:
+                files.read_text(str(path))
+            time.sleep(1.0)
+        except ScriptTimeout:
+            guard.disarm()                    # as the runtime does once it is caught
+            stopped = True
+        assert stopped and opened and opened[0].closed
+        opened.clear()
+        gc.collect()
+    assert not [w for w in caught if issubclass(w.category, ResourceWarning)]
+
+
+def test_a_timeout_between_activations_is_located_at_the_play():
+    """The guard's alarm may land in the scheduler, between two activations,
+    where no Script code runs: the error names the play whose cycle it was
+    (the fuzzing suite found "fuzz.s: error: time budget ..." without a line)."""
+    rt = Runtime(out=lambda s: None)
+    rt.run_source("script s() { if (t == 2) stop; }\nx = 1;\n  play s();\n", "p.s")
+    err = rt._translate(ScriptTimeout("time budget exceeded"))   # no Script frame
+    assert (err.file, err.line, err.col) == ("p.s", 3, 3)
+    assert err.format().startswith("p.s:3:3: error: time budget of 10 s exceeded")
+    src = ("script kid() { }\nscript s() { if (t == 0) for (i = 0; i < 300000; i++) "
+           "start kid(); }\nplay s();\n")
+    for _ in range(3):              # mostly the scheduler's time: empty activations
+        wide = Runtime(out=lambda s: None, budget=0.05)
+        with pytest.raises(ScriptError) as info:
+            wide.run_source(src, "w.s")
+        assert info.value.file == "w.s" and info.value.line in (2, 3), info.value.format()
