@@ -96,7 +96,7 @@ def test_random_seeks_with_rates_and_messages_in_flight_match_a_straight_play(ad
     sess.checkpoint_every = 4
     for k in range(n):
         assert blender_state(sess, 1 + k) == states[k], k
-    assert any(inst.inbox for k in sess._keys for top in sess.checkpoints[k][0][1]
+    assert any(inst.inbox for k in sess._keys for top in sess.checkpoints[k].tops
                if top.root is not None for inst, _ in walk(top.root)), \
         "some checkpoint holds messages in flight"
 
