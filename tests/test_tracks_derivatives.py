@@ -38,7 +38,8 @@ def spline_tracks(draw):
 
 def _inside(track, frac):
     keys = track.keys()
-    return keys[0] + frac * (keys[-1] - keys[0])
+    # rounding can carry keys[0] + 1.0 * span past the last key: clamp
+    return min(keys[0] + frac * (keys[-1] - keys[0]), keys[-1])
 
 
 def _off_keys(track, t, margin):
