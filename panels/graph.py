@@ -17,7 +17,7 @@ import bpy
 from bpy.props import FloatProperty, PointerProperty
 
 from ..script_addon.bridge.running import live_track
-from ..script_addon.bridge.track_paths import SPLINE
+from ..script_addon.bridge.track_paths import ACCMOTION, LINEAR, SPLINE
 from ..script_addon.bridge import track_tools as tools
 from ..script_addon.bridge import reports
 from ..script_addon.bridge.i18n import iface as _t, rpt
@@ -121,8 +121,8 @@ class GRAPH_PT_script_track(bpy.types.Panel):
         live = live_track(context.scene, track.prog, track.name) is not None
         col = layout.column(align=True)
         col.label(text=f"{track.name}  ({track.prog})", icon="GRAPH", translate=False)
-        kind = {FT.LINEAR: _t("Linear"), FT.SPLINE: _t("Spline"),
-                FT.ACCMOTION: _t("Accmotion")}.get(track.kind, track.kind)
+        kind = {LINEAR: _t("Linear"), SPLINE: _t("Spline"),
+                ACCMOTION: _t("Accmotion")}.get(track.kind, track.kind)
         col.label(text=(_t("%s, %d marks of %d values") if live else
                         _t("%s, %d marks of %d values (program not running)"))
                   % (kind, len(track), track.nvalues), translate=False)
