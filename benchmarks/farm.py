@@ -14,7 +14,10 @@
     data files, the frames carried back, the MP4 encoded on a worker).
 
 Each configuration is a fresh process, timed wall-clock, best of
-``--repeat`` runs (default 1: a run takes tens of seconds). Needs ``bpy``
+``--repeat`` runs (default 1: a run takes tens of seconds). ``--frames N``
+renders frames 1..N instead of 1..100 (the chunks scale with it: one chunk
+of N, ten of N/10); ``tools/bench.sh`` runs it with 40 frames to keep the
+whole run under five minutes. Needs ``bpy``
 and ``dask.distributed`` (requirements.txt) in the Python that runs it.
 """
 
@@ -31,7 +34,7 @@ sys.path.insert(0, os.path.join(ROOT, "benchmarks"))
 from timing import best  # noqa: E402  (benchmarks/timing.py)
 
 PROGRAM = os.path.join("samples", "dm.s")
-FRAMES = "1:100"
+FRAMES = 100
 
 ONE_PROCESS = """
 import sys
@@ -65,23 +68,28 @@ def timed(make_cmd, repeat):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=1)
+    ap.add_argument("--frames", type=int, default=FRAMES,
+                    help="render frames 1..N (a multiple of 10; default 100)")
     ns = ap.parse_args()
+    if ns.frames < 10 or ns.frames % 10:
+        ap.error("--frames must be a multiple of 10")
+    n, frames = ns.frames, f"1:{ns.frames}"
     py = sys.executable
-    script = [py, "-m", "script_addon", PROGRAM, "--frames", FRAMES]
+    script = [py, "-m", "script_addon", PROGRAM, "--frames", frames]
 
-    one = timed(lambda out: [py, "-c", ONE_PROCESS.format(program=PROGRAM, frames=FRAMES),
+    one = timed(lambda out: [py, "-c", ONE_PROCESS.format(program=PROGRAM, frames=frames),
                              out], ns.repeat)
-    print(f"one process, 100 frames + MP4:      {one:7.2f} s")
+    print(f"one process, {n} frames + MP4:      {one:7.2f} s")
     two = timed(lambda out: script + ["--render", out, "--farm", "local:2"], ns.repeat)
     print(f"--farm local:2 (default chunks):    {two:7.2f} s")
     print(f"speed-up of 2 workers:              {one / two:7.2f}x  (2 cores: expect ~1.8x)")
 
-    c1 = timed(lambda out: script + ["--render", out, "--farm", "local:1", "--chunk", "100"],
+    c1 = timed(lambda out: script + ["--render", out, "--farm", "local:1", "--chunk", str(n)],
                ns.repeat)
-    print(f"--farm local:1, 1 chunk of 100:     {c1:7.2f} s")
-    c10 = timed(lambda out: script + ["--render", out, "--farm", "local:1", "--chunk", "10"],
-                ns.repeat)
-    print(f"--farm local:1, 10 chunks of 10:    {c10:7.2f} s")
+    print(f"--farm local:1, 1 chunk of {n}:     {c1:7.2f} s")
+    c10 = timed(lambda out: script + ["--render", out, "--farm", "local:1",
+                                      "--chunk", str(n // 10)], ns.repeat)
+    print(f"--farm local:1, 10 chunks of {n // 10}:    {c10:7.2f} s")
     print(f"overhead per chunk:                 {(c10 - c1) / 9:7.2f} s")
     print(f"farm fixed cost (1 chunk vs one process): {c1 - one:7.2f} s")
 

@@ -5,7 +5,9 @@
 # in its own process (a Blender session's state never leaks into the next),
 # under a timeout (BENCH_TIMEOUT seconds each, default 300). Prints each
 # benchmark's figures (benchmarks/README.md lists them with their targets),
-# its wall time, and the total. Exit status: 1 if any benchmark failed.
+# its wall time, and the total. farm.py renders BENCH_FARM_FRAMES frames
+# (default 40; the benchmark's own default is 100). Exit status: 1 if any
+# benchmark failed.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/_env.sh"
 
@@ -27,7 +29,11 @@ for name in "${NAMES[@]}"; do
     echo "== benchmarks/$name.py"
     start=$SECONDS
     set +e
-    timeout "${BENCH_TIMEOUT:-300}" "$PY" "benchmarks/$name.py"
+    args=()
+    if [ "$name" = farm ]; then
+        args=(--frames "${BENCH_FARM_FRAMES:-40}")   # 100 frames x 4 runs alone take minutes
+    fi
+    timeout "${BENCH_TIMEOUT:-300}" "$PY" "benchmarks/$name.py" "${args[@]}"
     rc=$?
     set -e
     if [ "$rc" -ne 0 ]; then
