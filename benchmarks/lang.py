@@ -385,33 +385,11 @@ def best_cpu(fn, repeat):
     return min(times)
 
 
-def count_statements(items):
-    """Statements and declarations of a parsed unit (blocks not counted)."""
-    from script_addon.lang import nodes as N
-    n, stack = 0, list(items)
-    while stack:
-        s = stack.pop()
-        t = type(s)
-        if t is N.ProcDef:
-            n += len(s.locals)
-            stack.append(s.body)
-        elif t is N.Block:
-            stack.extend(s.body)
-        else:
-            n += 1
-            if t is N.If:
-                stack.append(s.then)
-                if s.orelse is not None:
-                    stack.append(s.orelse)
-            elif t in (N.While, N.For, N.On):
-                stack.append(s.body)
-    return n
-
-
 def compile_memory(src):
     """(syntax tree bytes, compile peak bytes over it, statements), by tracemalloc."""
     import gc
     import tracemalloc
+    from script_addon.lang import nodes as N
     from script_addon.lang.parser import parse
     rt = Runtime(out=lambda s: None)
     gc.collect()
@@ -426,7 +404,7 @@ def compile_memory(src):
         peak = tracemalloc.get_traced_memory()[1] - start
     finally:
         tracemalloc.stop()
-    return tree, peak, count_statements(items)
+    return tree, peak, N.count_statements(items)
 
 
 if __name__ == "__main__":

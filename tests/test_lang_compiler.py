@@ -193,31 +193,10 @@ def test_generated_nodes_carry_positions_without_the_fixing_walk(monkeypatch):
 
 
 # ---------------------------------------------------------------- memory and size
-def count_statements(items):
-    n, stack = 0, list(items)
-    while stack:
-        s = stack.pop()
-        t = type(s)
-        if t is N.ProcDef:
-            n += len(s.locals)
-            stack.append(s.body)
-        elif t is N.Block:
-            stack.extend(s.body)
-        else:
-            n += 1
-            if t is N.If:
-                stack.append(s.then)
-                if s.orelse is not None:
-                    stack.append(s.orelse)
-            elif t in (N.While, N.For, N.On):
-                stack.append(s.body)
-    return n
-
-
 def test_compiling_costs_at_most_a_kilobyte_per_statement():
     src = big_program(300, 3000)
     items = parser.parse(src, "m.s")
-    statements = count_statements(items)
+    statements = N.count_statements(items)
     assert statements > 3000
     rt, _ = runtime()
     tracemalloc.start()

@@ -72,3 +72,26 @@ Param = _node("Param", "type", "name", "dims")      # dims: [expr or None] of an
 ProcDef = _node("ProcDef", "kind", "name", "params", "locals", "body")
 
 EXPRESSIONS = (Num, Str, Var, Call, BinOp, UnOp, Assign, IncDec, Index, Member)
+
+
+def count_statements(items) -> int:
+    """Statements and declarations of a parsed unit (``parser.parse``'s items;
+    blocks are not counted): the unit of the compiler's memory figure."""
+    n, stack = 0, list(items)
+    while stack:
+        s = stack.pop()
+        t = type(s)
+        if t is ProcDef:
+            n += len(s.locals)
+            stack.append(s.body)
+        elif t is Block:
+            stack.extend(s.body)
+        else:
+            n += 1
+            if t is If:
+                stack.append(s.then)
+                if s.orelse is not None:
+                    stack.append(s.orelse)
+            elif t in (While, For, On):
+                stack.append(s.body)
+    return n
