@@ -130,6 +130,17 @@ class SCRIPT_ANIM_OT_rewind(Operator):
         return {"FINISHED"}
 
 
+def running_sessions(op, context, text):
+    """The running session of ``text``, or every running one of the scene;
+    none: ``op`` reports that no program runs."""
+    sess = session_of(context, text)
+    sessions = [sess] if sess is not None else S.sessions_of(context.scene)
+    sessions = [s for s in sessions if s.rt is not None]
+    if not sessions:
+        op.report({"WARNING"}, rpt("No Script program is running"))
+    return sessions
+
+
 class SCRIPT_ANIM_OT_stop(Operator):
     """Stop: interrupt() becomes 1 for the program's plays, which may end themselves"""
 
@@ -140,11 +151,8 @@ class SCRIPT_ANIM_OT_stop(Operator):
     text: StringProperty(name="Text", options={"SKIP_SAVE"})
 
     def execute(self, context):
-        sess = session_of(context, self.text)
-        sessions = [sess] if sess is not None else S.sessions_of(context.scene)
-        sessions = [s for s in sessions if s.rt is not None]
+        sessions = running_sessions(self, context, self.text)
         if not sessions:
-            self.report({"WARNING"}, rpt("No Script program is running"))
             return {"CANCELLED"}
         for s in sessions:
             s.stop()
@@ -166,11 +174,8 @@ state, not Blender's playback speed"""
                         options={"SKIP_SAVE"})
 
     def execute(self, context):
-        sess = session_of(context, self.text)
-        sessions = [sess] if sess is not None else S.sessions_of(context.scene)
-        sessions = [s for s in sessions if s.rt is not None]
+        sessions = running_sessions(self, context, self.text)
         if not sessions:
-            self.report({"WARNING"}, rpt("No Script program is running"))
             return {"CANCELLED"}
         for s in sessions:
             ok, _ = attempt(self, _program_rate.set_rate, s, self.rate,
