@@ -377,12 +377,7 @@ def best_cpu(fn, repeat):
     compiling is one thread's work, and on a shared machine the wall clock
     also counts the other processes' turns."""
     import time
-    times = []
-    for _ in range(repeat):
-        t0 = time.process_time()
-        fn()
-        times.append(time.process_time() - t0)
-    return min(times)
+    return _best(fn, repeat, clock=time.process_time)
 
 
 def compile_memory(src):

@@ -3,11 +3,12 @@
 import time
 
 
-def best(fn, repeat=5):
-    """The shortest of ``repeat`` wall-clock times of ``fn()``, in seconds."""
+def best(fn, repeat=5, clock=time.perf_counter):
+    """The shortest of ``repeat`` times of ``fn()`` on ``clock``, in seconds
+    (wall-clock by default; ``time.process_time`` for this process's CPU)."""
     times = []
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0 = clock()
         fn()
-        times.append(time.perf_counter() - t0)
+        times.append(clock() - t0)
     return min(times)
