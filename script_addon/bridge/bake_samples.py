@@ -2,12 +2,16 @@
 
 A :class:`Recorder` reads the pure World once per evaluated frame. While the
 world's structure stays the same (``World.structure`` counts structure
-events and restores), the nodes are walked once, and each frame costs one
-C-level gather of every node's location, rotation, scale and colour and one
-of its visibility flag, appended to the flat buffers of the current
-*segment* (a run of frames with one structure). :meth:`Recorder.samples`
-turns the segments into one :class:`Sample` per Script name, and
-:class:`Series` spreads a sample over every frame of the range.
+events and restores), the nodes are walked once, and each frame costs five
+C-level gathers (location, rotation, scale, colour and visibility of every
+node: references to the nodes' tuples, nothing converted) into the current
+*segment* (a run of frames with one structure). Every :data:`BLOCK` frames
+the gathered values become arrays, node by node and attribute by attribute:
+an attribute, or one component of it, that held one value over the block
+(bit for bit) is written with one broadcast, and only what changed is
+converted, a component at a time. :meth:`Recorder.samples` turns the segments into
+one :class:`Sample` per Script name, and :class:`Series` spreads a sample
+over every frame of the range.
 
 Effective visibility (a node is visible when it and every joint above it
 are) is computed from the flags afterwards, per segment, level by level.
@@ -17,21 +21,99 @@ Owns the recording and its arrays; it imports no ``bpy`` and writes nothing.
 
 from __future__ import annotations
 
-from itertools import chain
-from operator import attrgetter
+import struct
+from itertools import chain, repeat
+from operator import is_
 
 import numpy as np
 
-_FIELDS = attrgetter("loc", "rot", "scale", "color")
-_VISIBLE = attrgetter("visible")
+_ATTRS = ("loc", "rot", "scale", "color")   # 3 floats each, in this order
 _WIDTH = 12                        # loc, rot, scale, colour: 3 floats each
+BLOCK = 256                        # frames gathered as tuples before they become arrays
 _flat = chain.from_iterable
+_PACK = {}                         # value count -> struct.Struct of that many doubles
+
+
+def _floats(column, m):
+    """``column`` (a tuple of m floats) as a float64 array."""
+    packer = _PACK.get(m)
+    if packer is None:
+        packer = _PACK[m] = struct.Struct(f"{m}d")
+    return np.frombuffer(packer.pack(*column), dtype=np.float64)
+
+
+def _held(column, m):
+    """Whether the m 3-tuples of ``column`` are one value, bit for bit: all
+    equal (``==``), and the same object when the value has a zero component
+    (``0.0 == -0.0``; a NaN is equal only to itself)."""
+    first = column[0]
+    if column[-1] != first or column.count(first) != m:
+        return False
+    return 0.0 not in first or all(map(is_, column, repeat(first, m)))
+
+
+def _component(floats, m):
+    """One component (a tuple of m floats) as what to write into its
+    column: one float when all are one non-zero value (equal non-zero floats
+    are the same bits; a NaN is not equal to itself), else the array."""
+    first = floats[0]
+    if first != 0.0 and floats[-1] == first and floats.count(first) == m:
+        return first
+    return _floats(floats, m)
+
+
+def _column(out, column, m):
+    """Write node values ``column`` (m 3-tuples) into ``out`` (m x 3)."""
+    if _held(column, m):
+        out[:] = column[0]
+        return
+    for c, floats in enumerate(zip(*column)):   # each component in turn
+        out[:, c] = _component(floats, m)
+
+
+def _attribute(out, rows, m, k):
+    """Write one attribute of the block, ``rows`` (per frame the 3-tuples of
+    the k nodes), into ``out`` (nodes x frames x 3), the cheapest way that
+    is exact: when every row equals the first, that row broadcast (a node
+    whose value has a zero component must hold the same object, see
+    :func:`_held`); when most nodes moved between the first and the last
+    frame, everything converted frame by frame; else node by node."""
+    first = rows[0]
+    if rows.count(first) == m:                  # every node held its value (==)
+        out[:] = np.array(first, dtype=np.float64)[:, None, :]
+        for j, value in enumerate(first):
+            if 0.0 in value and not all([row[j] is value for row in rows]):
+                _column(out[j], [row[j] for row in rows], m)
+        return
+    if 4 * (k - sum(map(is_, first, rows[-1]))) >= k:
+        pack = struct.Struct(f"{3 * k}d").pack
+        flat = b"".join([pack(*_flat(row)) for row in rows])
+        out[:] = np.frombuffer(flat, dtype=np.float64).reshape(m, k, 3).transpose(1, 0, 2)
+        return
+    for j, column in enumerate(zip(*rows)):     # node j's value per frame
+        _column(out[j], column, m)
+
+
+def _block(frames, k):
+    """The gathered ``frames`` (per attribute, per frame the values of the k
+    nodes) as (values[nodes, frames, 12], visible flags[frames, nodes])."""
+    m = len(frames[-1])
+    values = np.empty((k, m, _WIDTH), dtype=np.float64)
+    for a in range(len(_ATTRS)):
+        _attribute(values[:, :, 3 * a:3 * a + 3], frames[a], m, k)
+    rows = frames[-1]
+    if rows.count(rows[0]) == m:                # no node's flag changed
+        vis = np.empty((m, k), dtype=bool)
+        vis[:] = rows[0]
+    else:
+        vis = np.array(rows, dtype=bool)
+    return values, vis
 
 
 class _Segment:
     """Frames recorded with one structure of the world."""
 
-    __slots__ = ("nodes", "names", "parent_names", "parent", "idx", "values", "vis")
+    __slots__ = ("nodes", "names", "parent_names", "parent", "idx", "frames", "blocks")
 
     def __init__(self, nodes):
         self.nodes = nodes         # the walk: parents before children
@@ -42,15 +124,39 @@ class _Segment:
         where = {id(node): j for j, node in enumerate(nodes)}
         self.parent = [where.get(id(n.parent), -1) for n in nodes]
         self.idx = []              # frame indices
-        self.values = []           # _WIDTH floats per node per frame
-        self.vis = []              # node.visible per node per frame
+        # per attribute (_ATTRS, then visible), per frame not yet in a block:
+        # every node's value
+        self.frames = [[] for _ in range(len(_ATTRS) + 1)]
+        self.blocks = []           # (values[nodes, frames, 12], visible[frames, nodes])
+
+    def add(self):
+        """Gather every node's values now."""
+        nodes = self.nodes
+        loc, rot, scale, color, visible = self.frames
+        loc.append([n.loc for n in nodes])      # (comprehensions read slots
+        rot.append([n.rot for n in nodes])      # faster than attrgetters)
+        scale.append([n.scale for n in nodes])
+        color.append([n.color for n in nodes])
+        visible.append([n.visible for n in nodes])
+        if len(loc) >= BLOCK:
+            self.flush()
+
+    def flush(self):
+        if self.frames[0]:
+            self.blocks.append(_block(self.frames, len(self.nodes)))
+            self.frames = [[] for _ in range(len(_ATTRS) + 1)]
 
     def arrays(self):
-        """(values[frames, nodes, 12], effective visibility[frames, nodes])."""
-        m, k = len(self.idx), len(self.nodes)
-        values = np.fromiter(self.values, dtype=np.float64,
-                             count=len(self.values)).reshape(m, k, _WIDTH)
-        vis = np.array(self.vis, dtype=bool).reshape(m, k)
+        """(values[nodes, frames, 12], effective visibility[frames, nodes])."""
+        self.flush()
+        blocks = self.blocks
+        if len(blocks) == 1:
+            values, vis = blocks[0]
+        else:
+            values = np.concatenate([b[0] for b in blocks], axis=1)
+            vis = np.concatenate([b[1] for b in blocks], axis=0)
+        self.blocks = []
+        k = len(self.nodes)
         parent = np.array(self.parent, dtype=np.intp)
         depth = np.zeros(k, dtype=np.intp)
         for j in range(k):          # parents come first in the walk
@@ -81,13 +187,13 @@ class Recorder:
         world = self.world
         seg = self._seg
         if seg is None or world.structure != self._structure:
+            if seg is not None:
+                seg.flush()
             seg = self._seg = _Segment(_walk(world))
             self.segments.append(seg)
             self._structure = world.structure
-        nodes = seg.nodes
         seg.idx.append(i)
-        seg.values += _flat(_flat(map(_FIELDS, nodes)))
-        seg.vis += map(_VISIBLE, nodes)
+        seg.add()
 
     def samples(self):
         """Script name -> :class:`Sample`, in the order first seen."""
@@ -101,7 +207,7 @@ class Recorder:
                 s = out.get(name)
                 if s is None:
                     s = out[name] = Sample(node)
-                s.chunks.append((idx, values[:, j], vis[:, j], seg.parent_names[j]))
+                s.chunks.append((idx, values[j], vis[:, j], seg.parent_names[j]))
         return out
 
 
