@@ -95,27 +95,41 @@ def new_fcurve(id_data, data_path, index=0, group=""):
     return fc
 
 
+#: whether a channel bag's ``fcurves.new`` takes the group (Blender 5.0)
+_NEW_TAKES_GROUP = SLOTTED and "group_name" in \
+    bpy.types.ActionChannelbagFCurves.bl_rna.functions["new"].parameters
+
+
 class CurveWriter:
     """The F-curves of one ID made in one go: the F-curve collection (and on
     slotted actions the channel bag, which owns the groups) is looked up
-    once, not per curve (the bake writes hundreds)."""
+    once, not per curve (the bake writes hundreds), and while the ID had no
+    F-curve before (``fresh``) only the curves made here are looked for."""
 
     def __init__(self, id_data):
-        self.curves = fcurves(id_data, create=True)
+        curves = fcurves(id_data)
+        self.fresh = curves is None or len(curves) == 0
+        self._made = set()         # (data_path, index) of the curves made here
+        self.curves = curves if curves is not None else fcurves(id_data, create=True)
         self._bag = None
         self._groups = {}
-        if SLOTTED:
+        if SLOTTED and not _NEW_TAKES_GROUP:
             ad = id_data.animation_data
             self._bag = _channelbag(ad.action, ad.action_slot, False)
 
     def curve(self, data_path, index=0, group=""):
         """A new (or the existing) F-curve for ``data_path[index]``."""
         curves = self.curves
-        fc = curves.find(data_path, index=index)
-        if fc is not None:
-            return fc
+        key = (data_path, index)
+        if not self.fresh or key in self._made:
+            fc = curves.find(data_path, index=index)
+            if fc is not None:
+                return fc
+        self._made.add(key)
         if not SLOTTED:
             return curves.new(data_path, index=index, action_group=group)
+        if _NEW_TAKES_GROUP:
+            return curves.new(data_path, index=index, group_name=group)
         fc = curves.new(data_path, index=index)
         bag = self._bag
         if group and bag is not None:
@@ -128,6 +142,8 @@ class CurveWriter:
 
     def drop(self, data_path, index=0):
         """Remove the F-curve for ``data_path[index]``, if there is one."""
+        if self.fresh and (data_path, index) not in self._made:
+            return
         fc = self.curves.find(data_path, index=index)
         if fc is not None:
             self.curves.remove(fc)
