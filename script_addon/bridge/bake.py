@@ -181,7 +181,9 @@ class _Keys:
         n = self.n = len(frames)
         self.co = np.empty(2 * n, dtype=np.float32)
         self.co[0::2] = frames
-        self.ip = {LINEAR: [LINEAR] * n, CONSTANT: [CONSTANT] * n}
+        # uint8, the type of Blender's BezTriple.ipo: foreach_set copies it
+        # straight in (a list, or another int type, goes item by item)
+        self.ip = {ip: np.full(n, ip, dtype=np.uint8) for ip in (LINEAR, CONSTANT)}
         self.curves = 0            # F-curves written
         self.seconds = 0.0         # time spent writing them
 
