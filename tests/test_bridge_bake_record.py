@@ -62,11 +62,14 @@ def bits(a):
     return np.ascontiguousarray(a, dtype=np.float64).view(np.uint64)
 
 
-def test_recorded_arrays_are_what_the_world_held_bit_for_bit():
+@pytest.mark.parametrize("spare", [None, 0])
+def test_recorded_arrays_are_what_the_world_held_bit_for_bit(spare, monkeypatch):
+    if spare is not None:      # segments give their unused frames back (a copy)
+        monkeypatch.setattr(R, "_SPARE", spare)
     w = World(find)
     w.ldobj("arm")
     w.ldobj("ball")
-    rec = R.Recorder(w)
+    rec = R.Recorder(w, N)
     want = {}                                    # name -> {frame: (12 floats, visible)}
     for i in range(N):
         step(w, i)
@@ -103,7 +106,7 @@ def test_recorded_arrays_are_what_the_world_held_bit_for_bit():
 def test_series_spreads_a_sample_over_the_range():
     w = World(find)
     w.ldobj("ball")
-    rec = R.Recorder(w)
+    rec = R.Recorder(w, N)
     for i in range(N):
         if i == 10:
             w.cpyobj("ball", "late")

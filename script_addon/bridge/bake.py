@@ -111,7 +111,7 @@ def evaluate(session, frame_start, frame_end, step=None):
                         + (f": {err.format()}" if err is not None else ""), err)
     world = session.world
     n = frame_end - frame_start + 1
-    rec = Recorder(world)
+    rec = Recorder(world, n)
     clock = time.perf_counter
     t_start, t_scripts = clock(), 0.0
     saved = (session.paused, session.error, session.error_reported)
@@ -223,18 +223,18 @@ class _ObjectKeys:
 
     def channel(self, path, arr, changes=None, interpolation=LINEAR, group=GROUP):
         """Key ``path`` from ``arr`` (frames x components; ``changes``: which
-        components change, if known): the value of the first frame is
-        written to the property, and each component that changes over the
-        range gets its F-curve (every component when none changes: a script
-        set the channel); a component that holds one value gets none, and an
-        earlier F-curve of it is removed."""
+        components change, a list of bools, if known): the value of the first
+        frame is written to the property, and each component that changes
+        over the range gets its F-curve (every component when none changes:
+        a script set the channel); a component that holds one value gets
+        none, and an earlier F-curve of it is removed."""
         first = arr[0]
-        setattr(self.id_data, path, tuple(first.tolist()))
+        setattr(self.id_data, path, first.tolist())
         if changes is None:
-            changes = (arr != first).any(axis=0)
-        keyed = set(np.flatnonzero(changes).tolist()) or set(range(arr.shape[1]))
-        for k in range(arr.shape[1]):
-            if k in keyed:
+            changes = (arr != first).any(axis=0).tolist()
+        every = not any(changes)
+        for k, changed in enumerate(changes):
+            if changed or every:
                 self.one(path, k, arr[:, k], interpolation, group)
             elif self.had:
                 self.writer.drop(path, k)
@@ -356,7 +356,7 @@ def write(session, ev, stats=None):
         ok = _ObjectKeys(obj, keys)
         if obj.rotation_mode != "XYZ":
             obj.rotation_mode = "XYZ"
-        ch = s.changes
+        ch = s.changes.tolist()
         if modes[name] == "world":
             loc, rot, scale = _world_channels(wm, name, n)
             force, ch = True, (None, None, None)
@@ -366,29 +366,29 @@ def write(session, ev, stats=None):
         for attr, path, arr, changes in (("loc", "location", loc, ch[0]),
                                          ("rot", "rotation_euler", rot, ch[1]),
                                          ("scale", "scale", scale, ch[2])):
-            if force or attr in set_here or changes.any():
+            if force or attr in set_here or any(changes):
                 ok.channel(path, arr, changes)
                 paths.append(path)
             else:
-                setattr(obj, path, tuple(arr[0]))
-        if "visible" in set_here or _varies(s.hidden):
-            vals = s.hidden.astype(np.float64)
+                setattr(obj, path, arr[0].tolist())
+        hidden = s.hidden
+        if "visible" in set_here or _varies(hidden):
+            vals = hidden.astype(np.float64)
             ok.one("hide_viewport", 0, vals, CONSTANT, group="Visibility")
             ok.one("hide_render", 0, vals, CONSTANT, group="Visibility")
             paths += ["hide_viewport", "hide_render"]
         else:
-            obj.hide_viewport = obj.hide_render = bool(s.hidden[0])
+            obj.hide_viewport = obj.hide_render = bool(hidden[0])
         if obj.type == "MESH":
             alpha = obj.color[3]
-            changes = s.changes[9:12]
-            if "color" in set_here or changes.any():
+            changes = s.changes[9:12].tolist()
+            if "color" in set_here or any(changes):
                 rgba = np.empty((n, 4))
                 rgba[:, :3], rgba[:, 3] = s.color, alpha
-                ok.channel("color", rgba, np.append(changes, False), group="Color")
+                ok.channel("color", rgba, changes + [False], group="Color")
                 paths.append("color")
             else:
-                c = s.color[0]
-                obj.color = (c[0], c[1], c[2], alpha)
+                obj.color = s.color[0].tolist() + [alpha]
         _mark(obj, paths, ok.had, session.key)
     if any(v is not None for v in ev.views):
         cam = _bake_camera(session, ev.views, keys)

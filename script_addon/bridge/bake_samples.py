@@ -30,6 +30,7 @@ import numpy as np
 _ATTRS = ("loc", "rot", "scale", "color")   # 3 floats each, in this order
 _WIDTH = 12                        # loc, rot, scale, colour: 3 floats each
 BLOCK = 256                        # frames gathered as tuples before they become arrays
+_SPARE = 64 << 20                  # bytes a segment may leave allocated and unused
 _flat = chain.from_iterable
 _PACK = {}                         # value count -> struct.Struct of that many doubles
 
@@ -94,28 +95,27 @@ def _attribute(out, rows, m, k):
         _column(out[j], column, m)
 
 
-def _block(frames, k):
-    """The gathered ``frames`` (per attribute, per frame the values of the k
-    nodes) as (values[nodes, frames, 12], visible flags[frames, nodes])."""
-    m = len(frames[-1])
-    values = np.empty((k, m, _WIDTH), dtype=np.float64)
+def _block(frames, values, vis):
+    """Write the gathered ``frames`` (per attribute, per frame the values of
+    the nodes) into ``values`` (nodes x frames x 12) and ``vis`` (frames x
+    nodes, the visible flags)."""
+    k, m = values.shape[0], values.shape[1]
     for a in range(len(_ATTRS)):
         _attribute(values[:, :, 3 * a:3 * a + 3], frames[a], m, k)
     rows = frames[-1]
-    if rows.count(rows[0]) == m:                # no node's flag changed
-        vis = np.empty((m, k), dtype=bool)
-        vis[:] = rows[0]
-    else:
-        vis = np.array(rows, dtype=bool)
-    return values, vis
+    vis[:] = rows[0] if rows.count(rows[0]) == m else rows   # (no flag changed: one row)
 
 
 class _Segment:
-    """Frames recorded with one structure of the world."""
+    """Frames recorded with one structure of the world, at most ``capacity``
+    of them: the arrays are allocated for that many at the first block
+    (``np.empty`` touches no memory; the frames a segment did not use cost
+    none, and a large unused rest is given back when the segment ends)."""
 
-    __slots__ = ("nodes", "names", "parent_names", "parent", "idx", "frames", "blocks")
+    __slots__ = ("nodes", "names", "parent_names", "parent", "idx", "frames",
+                 "capacity", "values", "vis")
 
-    def __init__(self, nodes):
+    def __init__(self, nodes, capacity):
         self.nodes = nodes         # the walk: parents before children
         # the structure as it is now (the nodes change parents later)
         self.names = [n.name for n in nodes]
@@ -127,7 +127,9 @@ class _Segment:
         # per attribute (_ATTRS, then visible), per frame not yet in a block:
         # every node's value
         self.frames = [[] for _ in range(len(_ATTRS) + 1)]
-        self.blocks = []           # (values[nodes, frames, 12], visible[frames, nodes])
+        self.capacity = capacity
+        self.values = None         # [nodes, capacity, 12], filled block by block
+        self.vis = None            # [capacity, nodes]: the nodes' own flags
 
     def add(self):
         """Gather every node's values now."""
@@ -142,20 +144,25 @@ class _Segment:
             self.flush()
 
     def flush(self):
-        if self.frames[0]:
-            self.blocks.append(_block(self.frames, len(self.nodes)))
-            self.frames = [[] for _ in range(len(_ATTRS) + 1)]
+        """Turn the frames gathered since the last block into arrays."""
+        m = len(self.frames[0])
+        if not m:
+            return
+        if self.values is None:
+            self.values = np.empty((len(self.nodes), self.capacity, _WIDTH), dtype=np.float64)
+            self.vis = np.empty((self.capacity, len(self.nodes)), dtype=bool)
+        f0 = len(self.idx) - m
+        _block(self.frames, self.values[:, f0:f0 + m], self.vis[f0:f0 + m])
+        self.frames = [[] for _ in range(len(_ATTRS) + 1)]
 
     def arrays(self):
         """(values[nodes, frames, 12], effective visibility[frames, nodes])."""
         self.flush()
-        blocks = self.blocks
-        if len(blocks) == 1:
-            values, vis = blocks[0]
-        else:
-            values = np.concatenate([b[0] for b in blocks], axis=1)
-            vis = np.concatenate([b[1] for b in blocks], axis=0)
-        self.blocks = []
+        m = len(self.idx)
+        values, vis = self.values[:, :m], self.vis[:m]
+        if (self.capacity - m) * len(self.nodes) * _WIDTH * 8 > _SPARE:
+            values, vis = values.copy(), vis.copy()
+        self.values = self.vis = None
         k = len(self.nodes)
         parent = np.array(self.parent, dtype=np.intp)
         depth = np.zeros(k, dtype=np.intp)
@@ -174,10 +181,12 @@ def _walk(world):
 
 
 class Recorder:
-    """Records ``world`` at frame indices given in increasing order."""
+    """Records ``world`` at frame indices ``0 .. frames - 1``, given in
+    increasing order."""
 
-    def __init__(self, world):
+    def __init__(self, world, frames):
         self.world = world
+        self.n = frames
         self.segments = []
         self._seg = None
         self._structure = None
@@ -189,7 +198,7 @@ class Recorder:
         if seg is None or world.structure != self._structure:
             if seg is not None:
                 seg.flush()
-            seg = self._seg = _Segment(_walk(world))
+            seg = self._seg = _Segment(_walk(world), self.n - i)
             self.segments.append(seg)
             self._structure = world.structure
         seg.idx.append(i)
@@ -229,6 +238,22 @@ class Series:
 
     def __init__(self, s, n):
         chunks = s.chunks
+        if len(chunks) == 1 and len(chunks[0][0]) == n:    # there at every frame
+            _idx, values, vis, pname = chunks[0]
+            self.present = np.ones(n, dtype=bool)
+            self.hidden = ~vis
+            self.parents = {pname}
+            self.parent = [pname] * n
+        else:
+            values = self._spread(chunks, n)
+        # which of the 12 components change over the range, in one pass
+        self.changes = (values != values[0]).any(axis=0) if n else np.zeros(12, dtype=bool)
+        self.loc, self.rot = values[:, 0:3], values[:, 3:6]
+        self.scale, self.color = values[:, 6:9], values[:, 9:12]
+
+    def _spread(self, chunks, n):
+        """Set present, hidden and the parents from chunks that miss frames
+        (or are several); returns the values over every frame."""
         if len(chunks) == 1:
             idx, values, vis_p, pname = chunks[0]
             parent = [pname] * len(idx)
@@ -237,21 +262,13 @@ class Series:
             values = np.concatenate([c[1] for c in chunks])
             vis_p = np.concatenate([c[2] for c in chunks])
             parent = [c[3] for c in chunks for _ in range(len(c[0]))]
-        m = len(idx)
-        if m == n:
-            sel = None
-        else:
-            sel = np.searchsorted(idx, np.arange(n), side="right") - 1
-            sel[sel < 0] = 0
-            values = values[sel]
+        sel = np.searchsorted(idx, np.arange(n), side="right") - 1
+        sel[sel < 0] = 0
         self.present = np.zeros(n, dtype=bool)
         self.present[idx] = True
-        # which of the 12 components change over the range, in one pass
-        self.changes = (values != values[0]).any(axis=0) if n else np.zeros(12, dtype=bool)
-        self.loc, self.rot = values[:, 0:3], values[:, 3:6]
-        self.scale, self.color = values[:, 6:9], values[:, 9:12]
         vis = np.zeros(n, dtype=bool)
         vis[idx] = vis_p
         self.hidden = ~(vis & self.present)
         self.parents = set(c[3] for c in chunks)
-        self.parent = parent if sel is None else [parent[j] for j in sel]
+        self.parent = [parent[j] for j in sel]
+        return values[sel]
