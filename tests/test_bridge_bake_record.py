@@ -83,10 +83,11 @@ def test_recorded_arrays_are_what_the_world_held_bit_for_bit(spare, monkeypatch)
     assert len(samples["arm"].chunks) == 3       # one per structure: before, with, after extra
     for name, frames in want.items():
         got_idx, got_values, got_vis = [], [], []
-        for idx, values, vis, _parent in samples[name].chunks:
+        for idx, values, vis, _parent, changes in samples[name].chunks:
             got_idx += idx.tolist()
             got_values.append(values)
             got_vis.append(vis)
+            assert changes.tolist() == (values != values[0]).any(axis=0).tolist(), name
         assert got_idx == sorted(frames), name
         values = np.concatenate(got_values)
         ref = np.array([frames[i][0] for i in got_idx], dtype=np.float64)

@@ -113,7 +113,7 @@ class _Segment:
     none, and a large unused rest is given back when the segment ends)."""
 
     __slots__ = ("nodes", "names", "parent_names", "parent", "idx", "frames",
-                 "capacity", "values", "vis")
+                 "capacity", "values", "vis", "changes")
 
     def __init__(self, nodes, capacity):
         self.nodes = nodes         # the walk: parents before children
@@ -130,6 +130,7 @@ class _Segment:
         self.capacity = capacity
         self.values = None         # [nodes, capacity, 12], filled block by block
         self.vis = None            # [capacity, nodes]: the nodes' own flags
+        self.changes = None        # [nodes, 12]: differs from the segment's first frame
 
     def add(self):
         """Gather every node's values now."""
@@ -152,17 +153,22 @@ class _Segment:
             self.values = np.empty((len(self.nodes), self.capacity, _WIDTH), dtype=np.float64)
             self.vis = np.empty((self.capacity, len(self.nodes)), dtype=bool)
         f0 = len(self.idx) - m
-        _block(self.frames, self.values[:, f0:f0 + m], self.vis[f0:f0 + m])
+        block = self.values[:, f0:f0 + m]
+        _block(self.frames, block, self.vis[f0:f0 + m])
         self.frames = [[] for _ in range(len(_ATTRS) + 1)]
+        changes = (block != self.values[:, 0:1]).any(axis=1)   # while the block is hot
+        self.changes = changes if self.changes is None else self.changes | changes
 
     def arrays(self):
-        """(values[nodes, frames, 12], effective visibility[frames, nodes])."""
+        """(values[nodes, frames, 12], effective visibility[frames, nodes],
+        changes[nodes, 12]: which components differ from the first frame)."""
         self.flush()
         m = len(self.idx)
         values, vis = self.values[:, :m], self.vis[:m]
         if (self.capacity - m) * len(self.nodes) * _WIDTH * 8 > _SPARE:
             values, vis = values.copy(), vis.copy()
-        self.values = self.vis = None
+        changes = self.changes
+        self.values = self.vis = self.changes = None
         k = len(self.nodes)
         parent = np.array(self.parent, dtype=np.intp)
         depth = np.zeros(k, dtype=np.intp)
@@ -172,7 +178,7 @@ class _Segment:
         for d in range(1, int(depth.max(initial=0)) + 1):
             cols = np.flatnonzero(depth == d)
             vis[:, cols] &= vis[:, parent[cols]]
-        return values, vis
+        return values, vis, changes
 
 
 def _walk(world):
@@ -210,20 +216,21 @@ class Recorder:
         for seg in self.segments:
             if not seg.idx:
                 continue
-            values, vis = seg.arrays()
+            values, vis, changes = seg.arrays()
             idx = np.asarray(seg.idx, dtype=np.intp)
             for j, (node, name) in enumerate(zip(seg.nodes, seg.names)):
                 s = out.get(name)
                 if s is None:
                     s = out[name] = Sample(node)
-                s.chunks.append((idx, values[j], vis[:, j], seg.parent_names[j]))
+                s.chunks.append((idx, values[j], vis[:, j], seg.parent_names[j], changes[j]))
         return out
 
 
 class Sample:
     """What one Script object did over the frames where it existed: chunks
     of (frame indices, values[frames, 12], effective visibility, parent's
-    Script name or None), in frame order."""
+    Script name or None, which of the 12 components change in the chunk),
+    in frame order."""
 
     __slots__ = ("node", "chunks")
 
@@ -239,15 +246,15 @@ class Series:
     def __init__(self, s, n):
         chunks = s.chunks
         if len(chunks) == 1 and len(chunks[0][0]) == n:    # there at every frame
-            _idx, values, vis, pname = chunks[0]
+            _idx, values, vis, pname, self.changes = chunks[0]
             self.present = np.ones(n, dtype=bool)
             self.hidden = ~vis
             self.parents = {pname}
             self.parent = [pname] * n
         else:
             values = self._spread(chunks, n)
-        # which of the 12 components change over the range, in one pass
-        self.changes = (values != values[0]).any(axis=0) if n else np.zeros(12, dtype=bool)
+            # which of the 12 components change over the range, in one pass
+            self.changes = (values != values[0]).any(axis=0) if n else np.zeros(12, dtype=bool)
         self.loc, self.rot = values[:, 0:3], values[:, 3:6]
         self.scale, self.color = values[:, 6:9], values[:, 9:12]
 
@@ -255,7 +262,7 @@ class Series:
         """Set present, hidden and the parents from chunks that miss frames
         (or are several); returns the values over every frame."""
         if len(chunks) == 1:
-            idx, values, vis_p, pname = chunks[0]
+            idx, values, vis_p, pname, _changes = chunks[0]
             parent = [pname] * len(idx)
         else:
             idx = np.concatenate([c[0] for c in chunks])
