@@ -7,7 +7,8 @@ what the world held at every frame: here they are compared with arrays read
 from the nodes frame by frame, over segments (runs of one structure) longer than a block, with nodes that
 hold still, change in one attribute only, change in one block only, are set
 to the same value every frame, alternate ``0.0`` and ``-0.0``, hold a NaN,
-toggle visibility under a hidden joint, and appear and disappear mid-block.
+toggle visibility under a hidden joint, appear and disappear mid-block, and
+(most of them) change every frame or start to move well into a block.
 The module imports no bpy itself; the bridge package it lives in does.
 """
 
@@ -29,6 +30,7 @@ DATA = Path(__file__).resolve().parent.parent / "samples" / "data"
 BORN = R.BLOCK + 10                    # the copy "extra" exists in frames BORN..GONE-1:
 GONE = BORN + 30                       # the segments before and after it are longer
 N = GONE + R.BLOCK + 20                # than a block
+COPIES = 6                             # of the ball, which move together
 
 
 def find(name, ext):
@@ -56,6 +58,12 @@ def step(w, i):
         w.delobj("extra")
     ball = w.get("ball")
     ball.rot = (math.nan, 0.0, 0.0) if i < 20 else (float(i), 0.0, -0.0)
+    for j in range(COPIES):
+        if i == 0:
+            w.cpyobj("ball", f"b{j}")
+        w.setobj(f"b{j}", "rz", i * 0.1 + j)      # most rotations move: converted as they come
+        if i % R.BLOCK >= 40:                      # move from 40 frames into a block
+            w.setobj(f"b{j}", "px", float(i))
 
 
 def bits(a):

@@ -2,16 +2,19 @@
 
 A :class:`Recorder` reads the pure World once per evaluated frame. While the
 world's structure stays the same (``World.structure`` counts structure
-events and restores), the nodes are walked once, and each frame costs five
-C-level gathers (location, rotation, scale, colour and visibility of every
-node: references to the nodes' tuples, nothing converted) into the current
-*segment* (a run of frames with one structure). Every :data:`BLOCK` frames
-the gathered values become arrays, node by node and attribute by attribute:
-an attribute, or one component of it, that held one value over the block
-(bit for bit) is written with one broadcast, and only what changed is
-converted, a component at a time. :meth:`Recorder.samples` turns the segments into
-one :class:`Sample` per Script name, and :class:`Series` spreads a sample
-over every frame of the range.
+events and restores), the nodes are walked once, and each frame gathers, per
+attribute (location, rotation, scale, colour, visibility), every node's
+value into the current *segment* (a run of frames with one structure). The
+frames are taken in blocks of :data:`BLOCK`: an attribute most nodes changed
+between a block's first two frames is converted to doubles as each frame
+comes (the values are still in the cache then); the others are kept as
+references to the nodes' tuples, and at the end of the block an attribute
+that held is one broadcast, and only what changed is converted (see
+:func:`_attribute`). "Held" is bit for bit, so the arrays are exactly what
+the world held at every frame. A segment's arrays are allocated once for
+the frames left in the range. :meth:`Recorder.samples` turns the segments
+into one :class:`Sample` per Script name, and :class:`Series` spreads a
+sample over every frame of the range.
 
 Effective visibility (a node is visible when it and every joint above it
 are) is computed from the flags afterwards, per segment, level by level.
@@ -95,17 +98,6 @@ def _attribute(out, rows, m, k):
         _column(out[j], column, m)
 
 
-def _block(frames, values, vis):
-    """Write the gathered ``frames`` (per attribute, per frame the values of
-    the nodes) into ``values`` (nodes x frames x 12) and ``vis`` (frames x
-    nodes, the visible flags)."""
-    k, m = values.shape[0], values.shape[1]
-    for a in range(len(_ATTRS)):
-        _attribute(values[:, :, 3 * a:3 * a + 3], frames[a], m, k)
-    rows = frames[-1]
-    vis[:] = rows[0] if rows.count(rows[0]) == m else rows   # (no flag changed: one row)
-
-
 class _Segment:
     """Frames recorded with one structure of the world, at most ``capacity``
     of them: the arrays are allocated for that many at the first block
@@ -113,7 +105,7 @@ class _Segment:
     none, and a large unused rest is given back when the segment ends)."""
 
     __slots__ = ("nodes", "names", "parent_names", "parent", "idx", "frames",
-                 "capacity", "values", "vis", "changes")
+                 "packed", "pack", "capacity", "values", "vis", "changes")
 
     def __init__(self, nodes, capacity):
         self.nodes = nodes         # the walk: parents before children
@@ -127,35 +119,62 @@ class _Segment:
         # per attribute (_ATTRS, then visible), per frame not yet in a block:
         # every node's value
         self.frames = [[] for _ in range(len(_ATTRS) + 1)]
+        # per attribute: None (kept as references), or the block's frames
+        # converted as they came (bytes of 3 doubles per node)
+        self.packed = [None] * len(_ATTRS)
+        self.pack = struct.Struct(f"{3 * len(nodes)}d").pack
         self.capacity = capacity
         self.values = None         # [nodes, capacity, 12], filled block by block
         self.vis = None            # [capacity, nodes]: the nodes' own flags
         self.changes = None        # [nodes, 12]: differs from the segment's first frame
 
     def add(self):
-        """Gather every node's values now."""
+        """Gather every node's values now. An attribute most nodes changed
+        between the block's first two frames is converted right away, while
+        the values are fresh in the cache; the others are kept as references."""
         nodes = self.nodes
-        loc, rot, scale, color, visible = self.frames
-        loc.append([n.loc for n in nodes])      # (comprehensions read slots
-        rot.append([n.rot for n in nodes])      # faster than attrgetters)
-        scale.append([n.scale for n in nodes])
-        color.append([n.color for n in nodes])
-        visible.append([n.visible for n in nodes])
-        if len(loc) >= BLOCK:
+        frames, packed = self.frames, self.packed
+        rows = ([n.loc for n in nodes], [n.rot for n in nodes],    # (comprehensions
+                [n.scale for n in nodes], [n.color for n in nodes])  # read slots fast)
+        frames[-1].append([n.visible for n in nodes])
+        for a, row in enumerate(rows):
+            if packed[a] is None:
+                frames[a].append(row)
+            else:
+                packed[a].append(self.pack(*_flat(row)))
+        m = len(frames[-1])
+        if m == 2:
+            k = len(nodes)
+            for a in range(len(_ATTRS)):
+                first, second = frames[a]
+                if 4 * (k - sum(map(is_, first, second))) >= k:
+                    packed[a] = [self.pack(*_flat(first)), self.pack(*_flat(second))]
+                    frames[a] = None
+        elif m >= BLOCK:
             self.flush()
 
     def flush(self):
         """Turn the frames gathered since the last block into arrays."""
-        m = len(self.frames[0])
+        m = len(self.frames[-1])
         if not m:
             return
+        k = len(self.nodes)
         if self.values is None:
-            self.values = np.empty((len(self.nodes), self.capacity, _WIDTH), dtype=np.float64)
-            self.vis = np.empty((self.capacity, len(self.nodes)), dtype=bool)
+            self.values = np.empty((k, self.capacity, _WIDTH), dtype=np.float64)
+            self.vis = np.empty((self.capacity, k), dtype=bool)
         f0 = len(self.idx) - m
         block = self.values[:, f0:f0 + m]
-        _block(self.frames, block, self.vis[f0:f0 + m])
+        for a in range(len(_ATTRS)):
+            out = block[:, :, 3 * a:3 * a + 3]
+            if self.packed[a] is not None:
+                flat = np.frombuffer(b"".join(self.packed[a]), dtype=np.float64)
+                out[:] = flat.reshape(m, k, 3).transpose(1, 0, 2)
+            else:
+                _attribute(out, self.frames[a], m, k)
+        rows = self.frames[-1]
+        self.vis[f0:f0 + m] = rows[0] if rows.count(rows[0]) == m else rows
         self.frames = [[] for _ in range(len(_ATTRS) + 1)]
+        self.packed = [None] * len(_ATTRS)
         changes = (block != self.values[:, 0:1]).any(axis=1)   # while the block is hot
         self.changes = changes if self.changes is None else self.changes | changes
 
