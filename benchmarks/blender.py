@@ -15,7 +15,8 @@
     both sides run: the bake times its ``seek(sync=False)`` calls) is printed
     apart; target: the rest at least 50x faster than the naive loop's rest.
     The bake's rest is broken down (recording the world per frame, writing
-    the F-curves, the final ``frame_set``), the naive one into its
+    the F-curves, the final ``frame_set``, and what is left: setting up and
+    ending the evaluation, between the phases), the naive one into its
     ``frame_set`` calls (besides the scripts) and its ``keyframe_insert``.
 (c) The cost of a backward seek of 10 and of 400 frames (checkpoints every
     20 cycles: a backward seek restores the nearest checkpoint and runs
@@ -209,9 +210,10 @@ def main():
               f"({keyed} keyed properties, {curves} F-curves):")
         print(f"    the scripts' own run {scripts:7.3f} s   (the {BAKE_FRAMES} cycles; both "
               f"sides run them)")
+        other = rest - tm["record"] - tm["write"] - tm["frame_set"]
         print(f"    bridge.bake, rest   {rest:8.3f} s   (record {tm['record']:.3f}, write "
               f"{tm['write']:.3f} of which {tm['fcurves']} F-curves {tm['keys']:.3f}, "
-              f"frame_set {tm['frame_set']:.3f})")
+              f"frame_set {tm['frame_set']:.3f}, other {other:.3f})")
         print(f"    keyframe_insert, rest {naive_rest:6.2f} s   (frame_set {t_set - scripts:.2f} "
               f"besides the scripts, keyframe_insert {naive - t_set:.2f})")
         print(f"    speed-up, rest      {naive_rest / rest:8.1f}x   (target >= 50x)")

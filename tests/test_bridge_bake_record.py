@@ -91,8 +91,9 @@ def test_recorded_arrays_are_what_the_world_held_bit_for_bit(spare, monkeypatch)
     assert len(samples["arm"].chunks) == 3       # one per structure: before, with, after extra
     for name, frames in want.items():
         got_idx, got_values, got_vis = [], [], []
-        for idx, values, vis, _parent, changes in samples[name].chunks:
+        for idx, attrs, vis, _parent, changes in samples[name].chunks:
             got_idx += idx.tolist()
+            values = np.concatenate(attrs, axis=1)   # location, rotation, scale, colour
             got_values.append(values)
             got_vis.append(vis)
             assert changes.tolist() == (values != values[0]).any(axis=0).tolist(), name
@@ -103,10 +104,10 @@ def test_recorded_arrays_are_what_the_world_held_bit_for_bit(spare, monkeypatch)
         assert (bits(values) == bits(ref)).all(), name
         assert np.concatenate(got_vis).tolist() == [frames[i][1] for i in got_idx], name
     # the cases the test means to cover are in the data
-    base = np.concatenate([c[1] for c in samples["base"].chunks])
+    base = np.concatenate([np.concatenate(c[1], axis=1) for c in samples["base"].chunks])
     assert np.signbit(base[1::2, 6]).all() and not np.signbit(base[0::2, 6]).any()  # sx
     assert np.signbit(base[1:, 8]).all() and not np.signbit(base[0, 8])             # sz
-    ball = np.concatenate([c[1] for c in samples["ball"].chunks])
+    ball = np.concatenate([np.concatenate(c[1], axis=1) for c in samples["ball"].chunks])
     assert np.isnan(ball[:20, 3]).all() and np.signbit(ball[20:, 5]).all()
     (extra,) = samples["extra"].chunks
     assert extra[0].tolist() == list(range(BORN, GONE))

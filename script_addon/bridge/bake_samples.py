@@ -75,37 +75,40 @@ def _column(out, column, m):
         out[:, c] = _component(floats, m)
 
 
-def _attribute(out, rows, m, k):
-    """Write one attribute of the block, ``rows`` (per frame the 3-tuples of
-    the k nodes), into ``out`` (nodes x frames x 3), the cheapest way that
-    is exact: when every row equals the first, that row broadcast (a node
-    whose value has a zero component must hold the same object, see
-    :func:`_held`); when most nodes moved between the first and the last
-    frame, everything converted frame by frame; else node by node."""
+def _attribute(out, rows, pack_into):
+    """Write one attribute of a block, ``rows`` (per frame the 3-tuples of
+    the k nodes), into ``out`` (frames x nodes x 3, contiguous), the
+    cheapest way that is exact: when every row equals the first, that row
+    broadcast (a node whose value has a zero component must hold the same
+    object, see :func:`_held`); when most nodes moved between the first and
+    the last frame, every row converted (``pack_into``: one row's doubles);
+    else node by node."""
+    m, k = out.shape[0], out.shape[1]
     first = rows[0]
     if rows.count(first) == m:                  # every node held its value (==)
-        out[:] = np.array(first, dtype=np.float64)[:, None, :]
+        out[:] = np.array(first, dtype=np.float64)
         for j, value in enumerate(first):
             if 0.0 in value and not all([row[j] is value for row in rows]):
-                _column(out[j], [row[j] for row in rows], m)
+                _column(out[:, j], [row[j] for row in rows], m)
         return
     if 4 * (k - sum(map(is_, first, rows[-1]))) >= k:
-        pack = struct.Struct(f"{3 * k}d").pack
-        flat = b"".join([pack(*_flat(row)) for row in rows])
-        out[:] = np.frombuffer(flat, dtype=np.float64).reshape(m, k, 3).transpose(1, 0, 2)
+        step = 3 * k * 8
+        for f, row in enumerate(rows):
+            pack_into(out, f * step, *_flat(row))
         return
     for j, column in enumerate(zip(*rows)):     # node j's value per frame
-        _column(out[j], column, m)
+        _column(out[:, j], column, m)
 
 
 class _Segment:
     """Frames recorded with one structure of the world, at most ``capacity``
-    of them: the arrays are allocated for that many at the first block
-    (``np.empty`` touches no memory; the frames a segment did not use cost
-    none, and a large unused rest is given back when the segment ends)."""
+    of them. Each attribute is one array [capacity, nodes, 3], allocated at
+    the first frame (``np.empty`` touches no memory: the frames a segment
+    does not use cost none, and a large unused rest is given back when the
+    segment ends); a frame's values of all nodes are one contiguous row."""
 
     __slots__ = ("nodes", "names", "parent_names", "parent", "idx", "frames",
-                 "packed", "pack", "capacity", "values", "vis", "changes")
+                 "dense", "pack_into", "capacity", "values", "vis", "changes")
 
     def __init__(self, nodes, capacity):
         self.nodes = nodes         # the walk: parents before children
@@ -116,39 +119,43 @@ class _Segment:
         where = {id(node): j for j, node in enumerate(nodes)}
         self.parent = [where.get(id(n.parent), -1) for n in nodes]
         self.idx = []              # frame indices
-        # per attribute (_ATTRS, then visible), per frame not yet in a block:
-        # every node's value
+        # per attribute (_ATTRS, then visible), per frame of the block so far:
+        # every node's value (None for an attribute converted as it comes)
         self.frames = [[] for _ in range(len(_ATTRS) + 1)]
-        # per attribute: None (kept as references), or the block's frames
-        # converted as they came (bytes of 3 doubles per node)
-        self.packed = [None] * len(_ATTRS)
-        self.pack = struct.Struct(f"{3 * len(nodes)}d").pack
+        self.dense = [False] * len(_ATTRS)   # converted as it comes, this block
+        self.pack_into = struct.Struct(f"{3 * len(nodes)}d").pack_into
         self.capacity = capacity
-        self.values = None         # [nodes, capacity, 12], filled block by block
-        self.vis = None            # [capacity, nodes]: the nodes' own flags
-        self.changes = None        # [nodes, 12]: differs from the segment's first frame
+        k = len(nodes)
+        self.values = [np.empty((capacity, k, 3), dtype=np.float64) for _ in _ATTRS]
+        self.vis = np.empty((capacity, k), dtype=bool)   # the nodes' own flags
+        self.changes = np.zeros((k, _WIDTH), dtype=bool)  # differs from the first frame
 
     def add(self):
-        """Gather every node's values now. An attribute most nodes changed
-        between the block's first two frames is converted right away, while
-        the values are fresh in the cache; the others are kept as references."""
+        """Gather every node's values at the frame just appended to ``idx``.
+        An attribute most nodes changed between the block's first two frames
+        is converted right away, while the values are fresh in the cache;
+        the others are kept as references until the block ends."""
         nodes = self.nodes
-        frames, packed = self.frames, self.packed
+        frames, dense, values = self.frames, self.dense, self.values
         rows = ([n.loc for n in nodes], [n.rot for n in nodes],    # (comprehensions
                 [n.scale for n in nodes], [n.color for n in nodes])  # read slots fast)
         frames[-1].append([n.visible for n in nodes])
+        f = len(self.idx) - 1
+        step = 3 * len(nodes) * 8
         for a, row in enumerate(rows):
-            if packed[a] is None:
-                frames[a].append(row)
+            if dense[a]:
+                self.pack_into(values[a], f * step, *_flat(row))
             else:
-                packed[a].append(self.pack(*_flat(row)))
+                frames[a].append(row)
         m = len(frames[-1])
         if m == 2:
             k = len(nodes)
             for a in range(len(_ATTRS)):
                 first, second = frames[a]
                 if 4 * (k - sum(map(is_, first, second))) >= k:
-                    packed[a] = [self.pack(*_flat(first)), self.pack(*_flat(second))]
+                    dense[a] = True
+                    self.pack_into(values[a], (f - 1) * step, *_flat(first))
+                    self.pack_into(values[a], f * step, *_flat(second))
                     frames[a] = None
         elif m >= BLOCK:
             self.flush()
@@ -158,34 +165,27 @@ class _Segment:
         m = len(self.frames[-1])
         if not m:
             return
-        k = len(self.nodes)
-        if self.values is None:
-            self.values = np.empty((k, self.capacity, _WIDTH), dtype=np.float64)
-            self.vis = np.empty((self.capacity, k), dtype=bool)
         f0 = len(self.idx) - m
-        block = self.values[:, f0:f0 + m]
-        for a in range(len(_ATTRS)):
-            out = block[:, :, 3 * a:3 * a + 3]
-            if self.packed[a] is not None:
-                flat = np.frombuffer(b"".join(self.packed[a]), dtype=np.float64)
-                out[:] = flat.reshape(m, k, 3).transpose(1, 0, 2)
-            else:
-                _attribute(out, self.frames[a], m, k)
+        for a, values in enumerate(self.values):
+            out = values[f0:f0 + m]
+            if not self.dense[a]:
+                _attribute(out, self.frames[a], self.pack_into)
+            # which components differ from the first frame, while the block is hot
+            self.changes[:, 3 * a:3 * a + 3] |= (out != values[0]).any(axis=0)
         rows = self.frames[-1]
         self.vis[f0:f0 + m] = rows[0] if rows.count(rows[0]) == m else rows
         self.frames = [[] for _ in range(len(_ATTRS) + 1)]
-        self.packed = [None] * len(_ATTRS)
-        changes = (block != self.values[:, 0:1]).any(axis=1)   # while the block is hot
-        self.changes = changes if self.changes is None else self.changes | changes
+        self.dense = [False] * len(_ATTRS)
 
     def arrays(self):
-        """(values[nodes, frames, 12], effective visibility[frames, nodes],
-        changes[nodes, 12]: which components differ from the first frame)."""
+        """([loc, rot, scale, colour: each [frames, nodes, 3]], effective
+        visibility[frames, nodes], changes[nodes, 12]: which components
+        differ from the first frame)."""
         self.flush()
         m = len(self.idx)
-        values, vis = self.values[:, :m], self.vis[:m]
+        values, vis = [v[:m] for v in self.values], self.vis[:m]
         if (self.capacity - m) * len(self.nodes) * _WIDTH * 8 > _SPARE:
-            values, vis = values.copy(), vis.copy()
+            values, vis = [v.copy() for v in values], vis.copy()
         changes = self.changes
         self.values = self.vis = self.changes = None
         k = len(self.nodes)
@@ -235,21 +235,22 @@ class Recorder:
         for seg in self.segments:
             if not seg.idx:
                 continue
-            values, vis, changes = seg.arrays()
+            (loc, rot, scale, color), vis, changes = seg.arrays()
             idx = np.asarray(seg.idx, dtype=np.intp)
             for j, (node, name) in enumerate(zip(seg.nodes, seg.names)):
                 s = out.get(name)
                 if s is None:
                     s = out[name] = Sample(node)
-                s.chunks.append((idx, values[j], vis[:, j], seg.parent_names[j], changes[j]))
+                s.chunks.append((idx, (loc[:, j], rot[:, j], scale[:, j], color[:, j]),
+                                 vis[:, j], seg.parent_names[j], changes[j]))
         return out
 
 
 class Sample:
     """What one Script object did over the frames where it existed: chunks
-    of (frame indices, values[frames, 12], effective visibility, parent's
-    Script name or None, which of the 12 components change in the chunk),
-    in frame order."""
+    of (frame indices, (location, rotation, scale, colour: each [frames,
+    3]), effective visibility, parent's Script name or None, which of the 12
+    components change in the chunk), in frame order."""
 
     __slots__ = ("node", "chunks")
 
@@ -265,27 +266,27 @@ class Series:
     def __init__(self, s, n):
         chunks = s.chunks
         if len(chunks) == 1 and len(chunks[0][0]) == n:    # there at every frame
-            _idx, values, vis, pname, self.changes = chunks[0]
+            _idx, attrs, vis, pname, self.changes = chunks[0]
             self.present = np.ones(n, dtype=bool)
             self.hidden = ~vis
             self.parents = {pname}
             self.parent = [pname] * n
         else:
-            values = self._spread(chunks, n)
-            # which of the 12 components change over the range, in one pass
-            self.changes = (values != values[0]).any(axis=0) if n else np.zeros(12, dtype=bool)
-        self.loc, self.rot = values[:, 0:3], values[:, 3:6]
-        self.scale, self.color = values[:, 6:9], values[:, 9:12]
+            attrs = self._spread(chunks, n)
+            # which of the 12 components change over the range
+            self.changes = np.concatenate([(a != a[0]).any(axis=0) if n
+                                           else np.zeros(3, dtype=bool) for a in attrs])
+        self.loc, self.rot, self.scale, self.color = attrs
 
     def _spread(self, chunks, n):
         """Set present, hidden and the parents from chunks that miss frames
-        (or are several); returns the values over every frame."""
+        (or are several); returns the four attributes over every frame."""
         if len(chunks) == 1:
-            idx, values, vis_p, pname, _changes = chunks[0]
+            idx, attrs, vis_p, pname, _changes = chunks[0]
             parent = [pname] * len(idx)
         else:
             idx = np.concatenate([c[0] for c in chunks])
-            values = np.concatenate([c[1] for c in chunks])
+            attrs = [np.concatenate([c[1][a] for c in chunks]) for a in range(len(_ATTRS))]
             vis_p = np.concatenate([c[2] for c in chunks])
             parent = [c[3] for c in chunks for _ in range(len(c[0]))]
         sel = np.searchsorted(idx, np.arange(n), side="right") - 1
@@ -297,4 +298,4 @@ class Series:
         self.hidden = ~(vis & self.present)
         self.parents = set(c[3] for c in chunks)
         self.parent = [parent[j] for j in sel]
-        return values[sel]
+        return [a[sel] for a in attrs]
