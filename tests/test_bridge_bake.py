@@ -124,6 +124,13 @@ def test_bake_keys_what_the_scripts_set(addon):
         assert {fc.data_path for fc in action.fcurves} == {"location"}
     assert action[PROP_BAKED] == sess.key
     assert {fc.data_path for fc in compat.all_fcurves(action)} == {"location"}
+    # the channel groups, one per kind of channel (made with the curve on 5.0)
+    groups = {(fc.data_path, fc.group.name if fc.group else None)
+              for o in ("arm", "ball", "link1") for fc in
+              compat.all_fcurves(bpy.data.objects[o].animation_data.action)}
+    assert {("location", "Object Transforms"), ("hide_render", "Visibility"),
+            ("hide_viewport", "Visibility"), ("color", "Color")} <= groups
+    assert {g for _path, g in groups} == {"Object Transforms", "Visibility", "Color"}
     # detached: no session drives the scene any more, and the binding is gone
     assert S.sessions_of(scene) == [] and sess.key not in dict(scene.get(S.PROP_SESSIONS, {}))
     runs = sess.cycles_run
