@@ -22,7 +22,9 @@ name is used instead of it in its scope.
 
 A built-in whose ``rt`` flag is true receives the running
 :class:`~script_addon.runtime.interp.Runtime` as its first argument; the
-others are plain functions of their Script arguments. Every built-in returns a
+others are plain functions of their Script arguments: they never see the
+program's variables, so a top-level loop that calls only such built-ins
+runs on Python locals (lang/promote.py). Every built-in returns a
 float, a str or (kind ``v``) a vector, a tuple of three floats.
 """
 

@@ -15,7 +15,9 @@ apart and away from Python's own names:
                level; ``_S_topN``: its parts, nested in it), ``_S_onN`` (an
                ``on`` flag), ``_S_cN`` (a temporary of a long chain),
                ``_S_tN`` (an operand of vector arithmetic or an array
-               store, evaluated once)
+               store, evaluated once), ``_S_r_NAME`` (the top-level variable
+               ``NAME`` held in a Python local while a loop runs,
+               :mod:`.promote`)
 ``_I``         the running instance, inside an activation (``_S_m``: its
                memory list, unpacked into locals and stored back in place)
 =============  ==========================================================
@@ -36,6 +38,7 @@ HELPER = "_S_"
 ACTIVATE = HELPER + "act_"
 NEW = HELPER + "new_"
 UNIT = HELPER + "unit"
+REGISTER = HELPER + "r_"
 INSTANCE = "_I"
 #: Every prefix a generated name starts with.
 PREFIXES = (VAR, FUNC, SCRIPT, BUILTIN, HELPER)
@@ -64,6 +67,12 @@ def builtin(name: str) -> str:
 def helper(name: str) -> str:
     """The Python name of the runtime helper or compiler temporary ``name``."""
     return HELPER + name
+
+
+def register(generated: str) -> str:
+    """The Python local that holds the variable ``generated`` (``v_NAME``)
+    while a top-level loop runs (lang/promote.py)."""
+    return REGISTER + generated[len(VAR):]
 
 
 def activation(script_name: str) -> str:

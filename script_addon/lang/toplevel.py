@@ -35,8 +35,10 @@ import ast
 
 from . import names
 from . import nodes as N
+from . import promote
 from .pyast import function as _function, place, spread
 
+_LOOPS = (N.While, N.For, N.Block, N.If)   # statements that may hold a loop
 TOP_CHUNK = 64                   # top-level statements per part of a straight top level
 PC = names.helper("pc")          # the block being run (a Python local of _S_unit)
 K = names.helper("K")            # the continuation record (passed back to _S_play)
@@ -135,9 +137,23 @@ class Lowering:
             self.emit([arm])
             self._lower(s)
             return
-        stmts = self.comp.stmt(s, self.scope)
+        stmts = self._stmt(s)
         if stmts:
             self.emit([arm] + stmts)
+
+    def _stmt(self, s):
+        """Statement ``s`` compiled, its loops on registers (lang/promote.py)."""
+        stmts = self.comp.stmt(s, self.scope)
+        if type(s) in _LOOPS:
+            return promote.loops(stmts, self._pure)
+        return stmts
+
+    def _pure(self, ident):
+        """Is ``ident`` a built-in that is a plain function of its arguments?"""
+        if not ident.startswith(names.BUILTIN):
+            return False
+        b = self.comp.check.builtins.get(ident[len(names.BUILTIN):])
+        return b is not None and not b.rt
 
     def end_item(self):
         """After each top-level item: a straight top level hands its
@@ -157,7 +173,7 @@ class Lowering:
 
     def _lower(self, s):
         if not self._needs(s):
-            self.emit(self.comp.stmt(s, self.scope))
+            self.emit(self._stmt(s))
             return
         comp, scope = self.comp, self.scope
         t = type(s)
