@@ -86,6 +86,18 @@ for (i = 0; i < 2; i++)
     }
 print("end %g\\n", count);
 """,
+    "registers": COMMON + """
+real j, acc2, tab[6];
+vector v;
+for (i = 0; i < 6; i++) { tab[i] = i * i; v = v + vec(i, 1, 0); }   /* on locals */
+for (i = 0; i < 2; i++) {
+    for (j = 0; j < 1000; j++) acc2 = acc2 + j * 0.5 - acc2 / 3;   /* on locals */
+    play mover(i + 1, 3);
+    for (j = 0; j < 6; j++) { phase = phase + tab[j] + count; if (phase > 150) break; }
+    setobj("arm", "py", acc2 / 1000 + v.x);
+}
+print("registers i=%g j=%g acc2=%.6f phase=%g v=%g\\n", i, j, acc2, phase, v.x);
+""",
 }
 
 DISPLAY = COMMON + """
@@ -242,6 +254,22 @@ def test_plays_in_top_level_loops_and_ifs(addon):
 
 def test_nested_top_level_loops(addon):
     _check_program("nested", CORPUS["nested"])
+
+
+def test_top_level_loops_on_locals_are_one_timeline(addon):
+    """Loops held in Python locals (lang/promote.py) between plays: the same
+    states, frame for cycle, as the terminal; the values the loops leave are
+    the globals the scripts and the statements after them see."""
+    states, sess = _check_program("registers", CORPUS["registers"])
+    g = states[-1][1]
+    acc2 = 0.0
+    for _ in range(2):
+        for j in range(1000):
+            acc2 = acc2 + j * 0.5 - acc2 / 3
+    assert g["acc2"] == acc2 and g["v"] == ("vector", (15.0, 6.0, 0.0))
+    blender(sess, bpy.context.scene.frame_start + len(states) + 1)
+    assert sess.rt.globals["acc2"] == acc2
+    assert f"registers i=2 j=5 acc2={acc2:.6f} phase=182 v=15" in "\n".join(sess.log)
 
 
 def test_display_file_inside_blender_equals_the_terminals(addon, tmp_path):
