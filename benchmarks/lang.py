@@ -5,9 +5,13 @@ Run from the repository root:  python benchmarks/lang.py
 Prints, measured in this run, the time of each workload in Script (compiled,
 runaway guard on) and in hand-written Python, and their ratio:
   * a numeric loop of 10^6 iterations (target <= 1.5x)
-  * the same loop at top level, over globals, alone and in a program that
-    plays after it (the top level lowered to a resumable state machine,
-    SPEC §6; target <= 1.5x against the same loop over Python module globals)
+  * issue 19's loop at top level, over globals,
+    ``for (i = 0; i < 3e6; i++) s = s + i*0.5 - s/3;``, alone and in a
+    program that plays after it (the top level lowered to a resumable state
+    machine, SPEC §6), against the same loop written in a Python function
+    (target <= 1.2x, issue 19; the loop holds the globals in Python locals
+    while it runs, lang/promote.py); the ratios to the loop over Python
+    module globals and to a ``for i in range(...)`` loop are printed too
   * recursive fib(25) (target <= 1.5x)
   * 10,000 concurrent script instances for 100 cycles, against hand-written
     Python objects with the same per-instance t bookkeeping and body
@@ -78,15 +82,31 @@ def fib_py(n):
     return fib_py(n - 1.0) + fib_py(n - 2.0)
 
 
-TOP_S = "real i, s;\ns = 0;\nfor (i = 0; i < 1000000; i++) s = s + i * 0.5;\n"
+TOP_S = "real i, s;\ns = 0;\nfor (i = 0; i < 3e6; i++) s = s + i*0.5 - s/3;\n"
 TOP_PLAY_S = TOP_S + "script once() { stop; }\nplay once();\ns = s + 1;\n"
 TOP_PY = """
 def top():
+    s = 0.0
+    i = 0.0
+    while i < 3e6:
+        s = s + i*0.5 - s/3
+        i += 1.0
+    return s
+
+
+def top_range():
+    s = 0.0
+    for i in range(3000000):
+        s = s + i*0.5 - s/3
+    return s
+
+
+def top_globals():
     global i, s
     s = 0.0
     i = 0.0
-    while i < 1000000.0:
-        s = s + i * 0.5
+    while i < 3e6:
+        s = s + i*0.5 - s/3
         i += 1.0
 """
 
@@ -295,13 +315,19 @@ def main():
         top_rt = Runtime(out=lambda s: None)
         top_rt.compile(src, "top.s")      # the symbols, once
         unit = top_rt.compile(src, "top.s")
-        return lambda: (top_rt._install(unit), top_rt._exec_unit())
+        run = lambda: (top_rt._install(unit), top_rt._exec_unit())  # noqa: E731
+        run()
+        assert top_rt.G["v_s"] - ("play" in src) == g["top"](), "not the same loop"
+        return run
 
     g = {}
     exec(compile(TOP_PY, "top.py", "exec"), g)
     t_p = best(g["top"])
-    rows.append(("top-level loop 10^6 (globals)", best(top_level(TOP_S)), t_p, 1.5))
-    rows.append(("  same, a play after it", best(top_level(TOP_PLAY_S)), t_p, 1.5))
+    t_top = best(top_level(TOP_S))
+    rows.append(("top-level loop 3e6 (globals)", t_top, t_p, 1.2))
+    rows.append(("  same, a play after it", best(top_level(TOP_PLAY_S)), t_p, 1.2))
+    rows.append(("  (Python over module globals)", t_top, best(g["top_globals"]), None))
+    rows.append(("  (Python, for i in range)", t_top, best(g["top_range"]), None))
 
     ev = Runtime(out=lambda s: None)
     ev.run_source(EVENTS_S, "events.s")
