@@ -193,8 +193,19 @@ def test_generated_nodes_carry_positions_without_the_fixing_walk(monkeypatch):
 
 
 # ---------------------------------------------------------------- memory and size
-def test_compiling_costs_at_most_a_kilobyte_per_statement():
+PLAYS = 'script sc() { s = s + 1; if (t >= 1) stop; }\nplay sc();\n'
+
+
+@pytest.mark.parametrize("plays", ["", "a play at the end", "plays between"])
+def test_compiling_costs_at_most_a_kilobyte_per_statement(plays):
     src = big_program(300, 3000)
+    if plays == "a play at the end":
+        src += PLAYS
+    elif plays == "plays between":      # the top level as blocks, each run in parts
+        head, rest = src.split("\n", 1)
+        src = head + "\n" + PLAYS.split("\n")[0] + "\n" + "\n".join(
+            line + ("\nplay sc();" if k % 700 == 699 else "")
+            for k, line in enumerate(rest.split("\n")))
     items = parser.parse(src, "m.s")
     statements = N.count_statements(items)
     assert statements > 3000
@@ -207,6 +218,26 @@ def test_compiling_costs_at_most_a_kilobyte_per_statement():
     finally:
         tracemalloc.stop()
     assert peak <= 1024 * statements, peak / statements
+
+
+def test_a_top_level_with_plays_runs_its_statements_in_parts_in_order():
+    lines = ["real a, s, n;", "script sc() { n = n + s; if (t >= 1) stop; }"]
+    want, total = 0.0, 0.0
+    for k in range(3 * TOP_CHUNK + 5):
+        lines.append(f"s = s * 0.5 + {k};")
+        want = want * 0.5 + k
+        if k % 50 == 49:
+            lines.append("play sc();")
+            total += 2 * want              # two cycles of sc see this s
+    lines.append("if (s > 0) { play sc(); }")
+    total += 2 * want
+    rt, _ = runtime()
+    unit = rt.compile("\n".join(lines) + "\n", "parts.s")
+    names = {c.co_name for c in _codes(unit.code)}
+    assert {"_S_top0", "_S_top1"} <= names        # parts, though the top level plays
+    rt._install(unit)
+    rt._exec_unit()
+    assert rt.globals["s"] == want and rt.globals["n"] == total
 
 
 def test_a_unit_of_8_mib_compiles_and_one_character_more_is_an_error():

@@ -31,7 +31,7 @@ from .checker import MAX_LOOPS, Checker, Scope
 from .codegen import CodeGen, ScriptLayout
 from .exprgen import MAX_DEPTH
 from .pyast import fix_locations, function, place
-from .toplevel import Lowering, has_play
+from .toplevel import Lowering
 
 __all__ = ["Compiler", "Unit", "ScriptLayout", "MAX_DEPTH", "MAX_LOOPS", "stack_depth"]
 
@@ -88,9 +88,8 @@ class Compiler:
     def _unit(items, check, gen, batches):
         check.declare_procs(items)
         top = Scope("top")
-        straight = not any(has_play(i) for i in items if type(i) is not N.ProcDef)
-        # the top level (lang/toplevel.py); a straight one is compiled in parts
-        lowering = Lowering(gen, top, batches.add_part if straight else None)
+        # the top level (lang/toplevel.py), compiled in parts
+        lowering = Lowering(gen, top, batches.add_part)
         for item in items:
             t = type(item)
             if t is N.ProcDef:
@@ -136,7 +135,7 @@ class _Batches:
         self.order.extend(f.name for f in fns)
 
     def add_part(self, fns):
-        """A part of a straight top level: nested in _S_unit, not in the namespace."""
+        """A part of the top level: nested in _S_unit, not in the namespace."""
         self.parts = True
         self._add(fns)
 

@@ -14,12 +14,12 @@ Top-level variables are globals (they live in the Runtime's ``G``, which is
 snapshotted), so the whole continuation is that one number: ``_S_K`` is a
 small copyable record (:class:`script_addon.runtime.timeline.TopLevel`).
 
-A top level without any play is "straight": its statements are handed on,
-every TOP_CHUNK of them, as a part ``_S_topN()`` (a function of its own,
-compiled and its Python AST freed at once: the memory a unit costs to
-compile stays bounded), and ``_S_unit`` calls the parts in order; the parts
-are nested in ``_S_unit`` (lang/compiler.py grafts their code in), so no
-global name is left behind.
+Top-level statements that contain no play are handed on, every TOP_CHUNK
+of them in a row, as a part ``_S_topN()`` (a function of its own, compiled
+and its Python AST freed at once: the memory a unit costs to compile stays
+bounded, with plays or without), and the block they stood in defines and
+calls the part there; the parts are nested in ``_S_unit`` (lang/compiler.py
+grafts their code in), so no global name is left behind.
 
 Only what contains a ``play`` is lowered: ``if``, ``while``, ``for`` and
 blocks around plays become jumps between blocks; every other statement
@@ -101,9 +101,10 @@ class Lowering:
     def __init__(self, comp, scope, sink=None):
         self.comp = comp
         self.scope = scope
-        self.sink = sink         # takes the parts of a straight top level (else None)
-        self.parts = []          # their names, in order
-        self.count = 0           # top-level items in block 0 since the last part
+        self.sink = sink         # takes the parts (None: no parts)
+        self.parts = 0           # how many so far
+        self.count = 0           # top-level items in the run since the last part
+        self.run = 0             # where the run starts in the current block
         self.blocks = [[]]
         self.homes = [None]      # the statement each block belongs to (positions)
         self.cur = 0
@@ -134,8 +135,10 @@ class Lowering:
         """One top-level statement (not a declaration)."""
         arm = self._arm(s if s.line else N.Empty(1, 1))
         if self._needs(s):
+            self._cut()
             self.emit([arm])
             self._lower(s)
+            self.run = len(self.blocks[self.cur])
             return
         stmts = self._stmt(s)
         if stmts:
@@ -156,20 +159,35 @@ class Lowering:
         return b is not None and not b.rt
 
     def end_item(self):
-        """After each top-level item: a straight top level hands its
-        statements on as a part every TOP_CHUNK items."""
+        """After each top-level item: the run of items without a play is
+        handed on as a part every TOP_CHUNK items."""
         if self.sink is None:
             return
         self.count += 1
-        if self.count >= TOP_CHUNK and self.blocks[0]:
-            stmts, self.blocks[0], self.count = self.blocks[0], [], 0
-            name = names.helper(f"top{len(self.parts)}")
-            glob = sorted(self.scope.assigned_globals)
-            line, col = stmts[0].lineno, stmts[0].col_offset
-            head = [place(ast.Global(names=glob), line, col)] if glob else []
-            fn = place(_function(name, [], head + stmts), line, col)
-            self.parts.append((name, line, col))
-            self.sink([fn])
+        if self.count >= TOP_CHUNK:
+            self._cut()
+
+    def _cut(self):
+        """The run of statements so far in the current block becomes a part,
+        defined and called where it stood."""
+        self.count = 0
+        block = self.blocks[self.cur]
+        stmts = block[self.run:]
+        if self.sink is None or not stmts:
+            return
+        del block[self.run:]
+        name = names.helper(f"top{self.parts}")
+        self.parts += 1
+        glob = sorted(self.scope.assigned_globals)
+        line, col = stmts[0].lineno, stmts[0].col_offset
+        head = [place(ast.Global(names=glob), line, col)] if glob else []
+        self.sink([place(_function(name, [], head + stmts), line, col)])
+        # a stub: the compiler grafts the part's code in
+        stub = _function(name, [], [place(ast.Pass(), line, col)])
+        run = ast.Expr(value=place(ast.Call(func=place(_name(name), line, col), args=[],
+                                            keywords=[]), line, col))
+        block += [place(stub, line, col), place(run, line, col)]
+        self.run = len(block)
 
     def _lower(self, s):
         if not self._needs(s):
@@ -247,13 +265,8 @@ class Lowering:
         """The ``_S_unit(_S_K, _S_pc)`` FunctionDef; ``glob`` the globals it
         assigns."""
         head = [_loc(ast.Global(names=glob), at)] if glob else []
-        for name, line, col in self.parts:     # stubs: the compiler grafts the parts in
-            stub = _function(name, [], [place(ast.Pass(), line, col)])
-            run = ast.Expr(value=place(ast.Call(func=place(_name(name), line, col), args=[],
-                                                keywords=[]), line, col))
-            head += [place(stub, line, col), place(run, line, col)]
         if self.plays == 0:
-            body = head + (self.blocks[0] or ([] if self.parts else [_loc(ast.Pass(), at)]))
+            body = head + (self.blocks[0] or [_loc(ast.Pass(), at)])
         else:
             self.emit([spread(ast.Return(value=ast.Constant(None)), at)])
             loop = _loc(ast.While(test=_loc(ast.Constant(True), at),
