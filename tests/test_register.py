@@ -31,10 +31,15 @@ def _state():
     }
     props = {name: sorted(getattr(bpy.types, name).bl_rna.properties.keys())
              for name in ID_TYPES}
-    menus = {name: list(getattr(getattr(bpy.types, name).draw, "_draw_funcs", None) or ())
+    # a menu's first append() turns its draw into a list that keeps the
+    # menu's own draw (Blender's, left there on remove()): only the others count
+    menus = {name: [f for f in getattr(getattr(bpy.types, name).draw, "_draw_funcs", None) or ()
+                    if f.__qualname__ != f"{name}.draw"]
              for name in MENUS if hasattr(bpy.types, name)}
     keyconfig = bpy.context.window_manager.keyconfigs.addon
-    keymaps = ({km.name: len(km.keymap_items) for km in keyconfig.keymaps}
+    # keyconfig.keymaps.new() of a keymap that exists returns it: an empty
+    # keymap left in the add-on keyconfig is how Blender add-ons unregister
+    keymaps = ({km.name: len(km.keymap_items) for km in keyconfig.keymaps if km.keymap_items}
                if keyconfig is not None else None)
     return {
         "types": sorted(dir(bpy.types)),
