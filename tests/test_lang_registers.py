@@ -140,6 +140,16 @@ for (i = 0; i < 10; i++) { s = s + i; a[i] = s; }
     assert dict(rt.globals["a"])[4.0] == 10.0
 
 
+def test_reading_past_an_array_in_the_loop_names_the_array_and_its_size():
+    src = "real i, s, a[5];\nfor (i = 0; i < 10; i++) s = s + a[i] + 1;\n"
+    assert "_S_r_a" in unit_code(src).co_varnames
+    rt = Runtime(out=lambda s: None, options={"no_signals": True})
+    with pytest.raises(ScriptError) as info:
+        rt.run_source(src, "p.s")
+    assert info.value.message == "index 5 is outside array 'a' (indices 0..4)"
+    assert (info.value.line, rt.globals["i"], rt.globals["s"]) == (2, 5.0, 5.0)
+
+
 def test_the_runaway_guard_stops_a_promoted_loop_and_the_values_are_kept():
     src = "real i, s;\nfor (;;) { s = s + 1; i = s * 2; }\n"
     assert "_S_r_s" in unit_code(src).co_varnames
