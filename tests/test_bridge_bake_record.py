@@ -86,6 +86,8 @@ def test_recorded_arrays_are_what_the_world_held_bit_for_bit(spare, monkeypatch)
             want.setdefault(node.name, {})[i] = (
                 (*node.loc, *node.rot, *node.scale, *node.color),
                 w.effective_visible(node))
+    if spare == 0:             # an ended segment keeps no more than it used
+        assert [s.capacity for s in rec.segments[:-1]] == [len(s.idx) for s in rec.segments[:-1]]
     samples = rec.samples()
     assert set(samples) == set(want)
     assert len(samples["arm"].chunks) == 3       # one per structure: before, with, after extra

@@ -103,9 +103,10 @@ def _attribute(out, rows, pack_into):
 class _Segment:
     """Frames recorded with one structure of the world, at most ``capacity``
     of them. Each attribute is one array [capacity, nodes, 3], allocated at
-    the first frame (``np.empty`` touches no memory: the frames a segment
-    does not use cost none, and a large unused rest is given back when the
-    segment ends); a frame's values of all nodes are one contiguous row."""
+    the start (``np.empty`` touches no memory: the frames a segment does not
+    use cost none, and a large unused rest is given back as soon as the
+    segment ends, :meth:`finish`); a frame's values of all nodes are one
+    contiguous row."""
 
     __slots__ = ("nodes", "names", "parent_names", "parent", "idx", "frames",
                  "dense", "pack_into", "capacity", "values", "vis", "changes")
@@ -177,15 +178,23 @@ class _Segment:
         self.frames = [[] for _ in range(len(_ATTRS) + 1)]
         self.dense = [False] * len(_ATTRS)
 
+    def finish(self):
+        """End the segment: the last block becomes arrays, and a large unused
+        rest of them is given back (a copy of what was used)."""
+        self.flush()
+        m = len(self.idx)
+        if (self.capacity - m) * len(self.nodes) * _WIDTH * 8 > _SPARE:
+            self.values = [v[:m].copy() for v in self.values]
+            self.vis = self.vis[:m].copy()
+            self.capacity = m
+
     def arrays(self):
         """([loc, rot, scale, colour: each [frames, nodes, 3]], effective
         visibility[frames, nodes], changes[nodes, 12]: which components
         differ from the first frame)."""
-        self.flush()
+        self.finish()
         m = len(self.idx)
         values, vis = [v[:m] for v in self.values], self.vis[:m]
-        if (self.capacity - m) * len(self.nodes) * _WIDTH * 8 > _SPARE:
-            values, vis = [v.copy() for v in values], vis.copy()
         changes = self.changes
         self.values = self.vis = self.changes = None
         k = len(self.nodes)
@@ -222,7 +231,7 @@ class Recorder:
         seg = self._seg
         if seg is None or world.structure != self._structure:
             if seg is not None:
-                seg.flush()
+                seg.finish()
             seg = self._seg = _Segment(_walk(world), self.n - i)
             self.segments.append(seg)
             self._structure = world.structure
