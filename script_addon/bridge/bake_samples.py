@@ -33,7 +33,7 @@ import numpy as np
 _ATTRS = ("loc", "rot", "scale", "color")   # 3 floats each, in this order
 _WIDTH = 12                        # loc, rot, scale, colour: 3 floats each
 BLOCK = 256                        # frames gathered as tuples before they become arrays
-_SPARE = 64 << 20                  # bytes a segment may leave allocated and unused
+_SPARE = 1 << 20                   # bytes an ended segment may keep allocated and unused
 _flat = chain.from_iterable
 _PACK = {}                         # value count -> struct.Struct of that many doubles
 
