@@ -93,9 +93,9 @@ def test_recorded_arrays_are_what_the_world_held_bit_for_bit(spare, monkeypatch)
     assert len(samples["arm"].chunks) == 3       # one per structure: before, with, after extra
     for name, frames in want.items():
         got_idx, got_values, got_vis = [], [], []
-        for idx, attrs, vis, _parent, changes in samples[name].chunks:
+        for idx, values, vis, _parent, changes in samples[name].chunks:
             got_idx += idx.tolist()
-            values = np.concatenate(attrs, axis=1)   # location, rotation, scale, colour
+            values = R._joined(values)               # location, rotation, scale, colour
             got_values.append(values)
             got_vis.append(vis)
             assert changes.tolist() == (values != values[0]).any(axis=0).tolist(), name
@@ -106,10 +106,10 @@ def test_recorded_arrays_are_what_the_world_held_bit_for_bit(spare, monkeypatch)
         assert (bits(values) == bits(ref)).all(), name
         assert np.concatenate(got_vis).tolist() == [frames[i][1] for i in got_idx], name
     # the cases the test means to cover are in the data
-    base = np.concatenate([np.concatenate(c[1], axis=1) for c in samples["base"].chunks])
+    base = np.concatenate([R._joined(c[1]) for c in samples["base"].chunks])
     assert np.signbit(base[1::2, 6]).all() and not np.signbit(base[0::2, 6]).any()  # sx
     assert np.signbit(base[1:, 8]).all() and not np.signbit(base[0, 8])             # sz
-    ball = np.concatenate([np.concatenate(c[1], axis=1) for c in samples["ball"].chunks])
+    ball = np.concatenate([R._joined(c[1]) for c in samples["ball"].chunks])
     assert np.isnan(ball[:20, 3]).all() and np.signbit(ball[20:, 5]).all()
     (extra,) = samples["extra"].chunks
     assert extra[0].tolist() == list(range(BORN, GONE))
@@ -130,3 +130,24 @@ def test_series_spreads_a_sample_over_the_range():
     assert series.loc[:, 0].tolist() == [float(max(i, 10)) for i in range(N)]  # absent: nearest
     assert series.hidden[:10].all() and not series.hidden[10:].any()
     assert series.changes.tolist() == [True] + [False] * 11
+
+
+def test_one_segment_over_the_whole_range_is_taken_as_it_is():
+    w = World(find)
+    w.ldobj("ball")
+    rec = R.Recorder(w, N)
+    want = []
+    for i in range(N):
+        w.setobj("ball", "pxyz", float(i), -0.0, 2.0)
+        w.setobj("ball", "visible", float(i % 3 != 0))
+        rec.frame(i)
+        want.append((*w.get("ball").loc, *w.get("ball").rot))
+    samples = rec.samples()
+    (chunk,) = samples["ball"].chunks
+    assert isinstance(chunk[1], tuple)           # the segment's own columns, no copy
+    series = R.Series(samples["ball"], N)
+    got = np.concatenate([series.loc, series.rot], axis=1)
+    assert (bits(got) == bits(np.array(want))).all()
+    assert series.changes.tolist() == [True] + [False] * 11
+    assert series.hidden.tolist() == [i % 3 == 0 for i in range(N)]
+    assert series.present.all()

@@ -241,31 +241,50 @@ class Recorder:
     def samples(self):
         """Script name -> :class:`Sample`, in the order first seen."""
         out = {}
-        for seg in self.segments:
-            if not seg.idx:
-                continue
-            (loc, rot, scale, color), vis, changes = seg.arrays()
+        segments = [seg for seg in self.segments if seg.idx]
+        whole = len(segments) == 1 and len(segments[0].idx) == self.n
+        for seg in segments:
+            attrs, vis, changes = seg.arrays()
             idx = np.asarray(seg.idx, dtype=np.intp)
+            if whole:              # the objects' columns, as they are
+                per_node = list(zip(*(a.transpose(1, 0, 2) for a in attrs)))
+            else:                  # pieces of a range: one array per object
+                per_node = np.empty((len(seg.nodes), len(idx), _WIDTH), dtype=np.float64)
+                for a, values in enumerate(attrs):
+                    per_node[:, :, 3 * a:3 * a + 3] = values.transpose(1, 0, 2)
             for j, (node, name) in enumerate(zip(seg.nodes, seg.names)):
                 s = out.get(name)
                 if s is None:
                     s = out[name] = Sample(node)
-                s.chunks.append((idx, (loc[:, j], rot[:, j], scale[:, j], color[:, j]),
-                                 vis[:, j], seg.parent_names[j], changes[j]))
+                s.chunks.append((idx, per_node[j], vis[:, j], seg.parent_names[j], changes[j]))
         return out
 
 
 class Sample:
     """What one Script object did over the frames where it existed: chunks
-    of (frame indices, (location, rotation, scale, colour: each [frames,
-    3]), effective visibility, parent's Script name or None, which of the 12
-    components change in the chunk), in frame order."""
+    of (frame indices, values, effective visibility, parent's Script name or
+    None, which of the 12 components change in the chunk), in frame order.
+    The values are a [frames, 12] array (location, rotation, scale, colour),
+    or, when one segment covers the whole range, the four [frames, 3]
+    columns of the segment's arrays (no copy)."""
 
     __slots__ = ("node", "chunks")
 
     def __init__(self, node):
         self.node = node           # the first Node seen with this name
         self.chunks = []
+
+
+def _split(values):
+    """A chunk's values as (location, rotation, scale, colour)."""
+    if isinstance(values, tuple):
+        return values
+    return values[:, 0:3], values[:, 3:6], values[:, 6:9], values[:, 9:12]
+
+
+def _joined(values):
+    """A chunk's values as one [frames, 12] array."""
+    return np.concatenate(values, axis=1) if isinstance(values, tuple) else values
 
 
 class Series:
@@ -275,27 +294,27 @@ class Series:
     def __init__(self, s, n):
         chunks = s.chunks
         if len(chunks) == 1 and len(chunks[0][0]) == n:    # there at every frame
-            _idx, attrs, vis, pname, self.changes = chunks[0]
+            _idx, values, vis, pname, self.changes = chunks[0]
             self.present = np.ones(n, dtype=bool)
             self.hidden = ~vis
             self.parents = {pname}
             self.parent = [pname] * n
         else:
-            attrs = self._spread(chunks, n)
-            # which of the 12 components change over the range
-            self.changes = np.concatenate([(a != a[0]).any(axis=0) if n
-                                           else np.zeros(3, dtype=bool) for a in attrs])
-        self.loc, self.rot, self.scale, self.color = attrs
+            values = self._spread(chunks, n)
+            # which of the 12 components change over the range, in one pass
+            self.changes = (values != values[0]).any(axis=0) if n else np.zeros(12, dtype=bool)
+        self.loc, self.rot, self.scale, self.color = _split(values)
 
     def _spread(self, chunks, n):
         """Set present, hidden and the parents from chunks that miss frames
-        (or are several); returns the four attributes over every frame."""
+        (or are several); returns the values [n, 12] over every frame."""
         if len(chunks) == 1:
-            idx, attrs, vis_p, pname, _changes = chunks[0]
+            idx, values, vis_p, pname, _changes = chunks[0]
+            values = _joined(values)
             parent = [pname] * len(idx)
         else:
             idx = np.concatenate([c[0] for c in chunks])
-            attrs = [np.concatenate([c[1][a] for c in chunks]) for a in range(len(_ATTRS))]
+            values = np.concatenate([_joined(c[1]) for c in chunks])
             vis_p = np.concatenate([c[2] for c in chunks])
             parent = [c[3] for c in chunks for _ in range(len(c[0]))]
         sel = np.searchsorted(idx, np.arange(n), side="right") - 1
@@ -307,4 +326,4 @@ class Series:
         self.hidden = ~(vis & self.present)
         self.parents = set(c[3] for c in chunks)
         self.parent = [parent[j] for j in sel]
-        return [a[sel] for a in attrs]
+        return values[sel]
