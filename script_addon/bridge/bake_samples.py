@@ -11,10 +11,12 @@ comes (the values are still in the cache then); the others are kept as
 references to the nodes' tuples, and at the end of the block an attribute
 that held is one broadcast, and only what changed is converted (see
 :func:`_attribute`). "Held" is bit for bit, so the arrays are exactly what
-the world held at every frame. A segment's arrays are allocated once for
-the frames left in the range. :meth:`Recorder.samples` turns the segments
-into one :class:`Sample` per Script name, and :class:`Series` spreads a
-sample over every frame of the range.
+the world held at every frame. A segment keeps one frame-major array per
+attribute, allocated once for the frames left in the range (what it did not
+use is given back when it ends). :meth:`Recorder.samples` turns the segments
+into one :class:`Sample` per Script name (one segment over the whole range:
+its columns as they are), and :class:`Series` spreads a sample over every
+frame of the range.
 
 Effective visibility (a node is visible when it and every joint above it
 are) is computed from the flags afterwards, per segment, level by level.
@@ -32,7 +34,7 @@ import numpy as np
 
 _ATTRS = ("loc", "rot", "scale", "color")   # 3 floats each, in this order
 _WIDTH = 12                        # loc, rot, scale, colour: 3 floats each
-BLOCK = 256                        # frames gathered as tuples before they become arrays
+BLOCK = 256                        # frames of a block (see the module docstring)
 _SPARE = 1 << 20                   # bytes an ended segment may keep allocated and unused
 _flat = chain.from_iterable
 _PACK = {}                         # value count -> struct.Struct of that many doubles
