@@ -3,7 +3,8 @@
 A keyed channel gets an F-curve only for the components that change over the
 range; the others are written once to the property. What the baked scene
 shows must still be what the scripts showed, frame by frame, also for an
-object of the user's own that had an F-curve on the skipped component, and
+object of the user's own that had F-curves on a skipped and on a keyed
+component (the scene had evaluated them before the bake), and
 for a channel a script set but that never changes (all its components keyed).
 """
 
@@ -43,6 +44,9 @@ def live(scene):
     for f, z in ((1, 1.0), (8, 9.0)):          # the user's own keys on location z
         mine.location[2] = z
         mine.keyframe_insert("location", index=2, frame=f)
+    for f, x in ((1, 100.0), (8, 200.0)):      # and on x, which the program sets
+        mine.location[0] = x
+        mine.keyframe_insert("location", index=0, frame=f)
     scene.frame_start, scene.frame_end = START, END
     sess = run_program(PROGRAM)
     assert sess.error is None, sess.error
@@ -68,9 +72,11 @@ def test_a_component_that_holds_still_gets_no_fcurve_and_reads_back_right(addon)
              for fc in compat.all_fcurves(cube.animation_data.action)}
     assert keyed == {("location", 0), ("rotation_euler", 2), ("color", 0),
                      ("scale", 0), ("scale", 1), ("scale", 2)}   # set, constant: all three
-    # the user's F-curve on the skipped component is gone (else it would win)
+    # the user's F-curve on the skipped component is gone (else it would win);
+    # the one on a keyed component is rewritten with the scripts' keys
     assert compat.find_fcurve(mine, "location", 2) is None
-    assert compat.find_fcurve(mine, "location", 0) is not None
+    x = compat.find_fcurve(mine, "location", 0)
+    assert [tuple(k.co) for k in x.keyframe_points] == [(f, f - 1.0) for f in range(START, END + 1)]
     alpha = cube.color[3]
     for f in range(START, END + 1):
         scene.frame_set(f)

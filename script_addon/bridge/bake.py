@@ -197,7 +197,9 @@ class _Keys:
         co[1::2] = values
         points.foreach_set("co", co)
         points.foreach_set("interpolation", self.ip[interpolation])
-        fc.update()
+        # the keys are in frame order: of FCurve.update() (sort, then the
+        # handles) only the handles are left to do
+        points.handles_recalc()
         self.curves += 1
         self.seconds += time.perf_counter() - t0
 
