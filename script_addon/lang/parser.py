@@ -13,7 +13,7 @@ import os
 import re
 from sys import intern
 
-from lark import Lark, Token, Transformer
+from lark import Lark
 
 from ..errors import ScriptSyntaxError, line_of
 from . import nodes as N
@@ -32,19 +32,15 @@ class Incomplete(ScriptSyntaxError):
     """The input ended before the statement did."""
 
 
-class _Builder(Transformer):
-    """Turns grammar rules into nodes as the parser reduces them."""
+class _Builder:
+    """Turns grammar rules into nodes as the parser reduces them.
+
+    A method gets the rule's children that lark's tree builder would keep
+    (nodes, lists, and tokens: ``(type, value, line, column)`` tuples), in
+    order: :class:`_Tables` compiles each rule's filter once."""
 
     def __init__(self, err):
-        super().__init__()
         self._err = err
-
-    # -- helpers
-    @staticmethod
-    def _pos(x):
-        if isinstance(x, Token):
-            return x.line, x.column
-        return x.line, x.col
 
     # -- program
     def start(self, items):
@@ -55,9 +51,8 @@ class _Builder(Transformer):
         return c[0]
 
     def declarator(self, c):
-        name, dims = c[0], c[1]
-        init = c[3] if len(c) > 3 else None
-        return N.Declarator(name.line, name.column, str(name), init, dims)
+        _, name, line, col = c[0]
+        return N.Declarator(line, col, name, c[3] if len(c) > 3 else None, c[1])
 
     def dims(self, c):
         return [c[i] for i in range(1, len(c), 2)]
@@ -66,27 +61,25 @@ class _Builder(Transformer):
         return c
 
     def pdims(self, c):
-        return list(c)
+        return c
 
     def pdim(self, c):
         return c[1] if len(c) > 1 else None
 
     def decl(self, c):
-        t = c[0]
-        return N.Decl(t.line, t.column, str(t), c[1:])
+        _, word, line, col = c[0]
+        return N.Decl(line, col, word, c[1:])
 
     def param_group(self, c):
-        t = c[0]
-        return [N.Param(n.line, n.column, str(t), str(n), dims) for n, dims in c[1:]]
+        word = c[0][1]
+        return [N.Param(n[2], n[3], word, n[1], dims) for n, dims in c[1:]]
 
     def params(self, c):
         return [p for group in c for p in group]
 
     def _proc(self, kind, c):
-        name, params, *rest = c
-        body = rest[-1]
-        decls = rest[:-1]
-        return N.ProcDef(name.line, name.column, kind, str(name), params, decls, body)
+        _, name, line, col = c[0]
+        return N.ProcDef(line, col, kind, name, c[1], c[2:-1], c[-1])
 
     def function_def(self, c):
         return self._proc("function", c)
@@ -104,7 +97,7 @@ class _Builder(Transformer):
 
     def block(self, c):
         brace = c[0]                  # the "{" token: a block's position
-        return N.Block(brace.line, brace.column, c[1:])
+        return N.Block(brace[2], brace[3], c[1:])
 
     def if_stmt(self, c):
         return N.If(c[0].line, c[0].col, c[0], c[1], None)
@@ -114,47 +107,47 @@ class _Builder(Transformer):
 
     def for_stmt(self, c):
         kw = c[0]
-        return N.For(kw.line, kw.column, c[1], c[2], c[3], c[4])
+        return N.For(kw[2], kw[3], c[1], c[2], c[3], c[4])
 
     def opt_expr(self, c):
         return c[0] if c else None
 
     def while_stmt(self, c):
-        return N.While(c[0].line, c[0].column, c[1], c[2])
+        return N.While(c[0][2], c[0][3], c[1], c[2])
 
     def break_stmt(self, c):
-        return N.Break(c[0].line, c[0].column)
+        return N.Break(c[0][2], c[0][3])
 
     def continue_stmt(self, c):
-        return N.Continue(c[0].line, c[0].column)
+        return N.Continue(c[0][2], c[0][3])
 
     def return_stmt(self, c):
-        return N.Return(c[0].line, c[0].column, c[1] if len(c) > 1 else None)
+        return N.Return(c[0][2], c[0][3], c[1] if len(c) > 1 else None)
 
     def play_stmt(self, c):
         kw, name, args = c
-        return N.Play(kw.line, kw.column, str(name), args, name.column)
+        return N.Play(kw[2], kw[3], name[1], args, name[3])
 
     def start_stmt(self, c):
         kw, name, args = c
-        return N.Start(kw.line, kw.column, None, str(name), args, name.column)
+        return N.Start(kw[2], kw[3], None, name[1], args, name[3])
 
     def start_assign_stmt(self, c):
         target, _eq, kw, name, args = c
-        return N.Start(kw.line, kw.column, target, str(name), args, name.column)
+        return N.Start(kw[2], kw[3], target, name[1], args, name[3])
 
     def stop_stmt(self, c):
-        return N.Stop(c[0].line, c[0].column, c[1] if len(c) > 1 else None)
+        return N.Stop(c[0][2], c[0][3], c[1] if len(c) > 1 else None)
 
     def on_stmt(self, c):
-        return N.On(c[0].line, c[0].column, c[1], c[2])
+        return N.On(c[0][2], c[0][3], c[1], c[2])
 
     # -- expressions
     def assign(self, c):
-        target, op, value = c
-        self._lvalue(target, str(op))
+        target, (_, op, line, col), value = c
+        self._lvalue(target, op)
         name = target.name if type(target) is N.Var else None
-        return N.Assign(op.line, op.column, name, str(op), value, target)
+        return N.Assign(line, col, name, op, value, target)
 
     def _lvalue(self, target, op):
         if type(target) not in (N.Var, N.Index, N.Member):
@@ -163,59 +156,60 @@ class _Builder(Transformer):
 
     def index(self, c):
         base, bracket, index = c
-        return N.Index(bracket.line, bracket.column, base, index)
+        return N.Index(bracket[2], bracket[3], base, index)
 
     def member(self, c):
-        base, dot, comp = c
-        if str(comp) not in ("x", "y", "z"):
+        base, dot, (_, comp, line, col) = c
+        if comp not in ("x", "y", "z"):
             raise self._err(f"a vector has the components x, y and z, not '{comp}'",
-                            comp.line, comp.column)
-        return N.Member(dot.line, dot.column, base, "xyz".index(str(comp)))
+                            line, col)
+        return N.Member(dot[2], dot[3], base, "xyz".index(comp))
 
     def binop(self, c):
-        left, op, right = c
-        return N.BinOp(op.line, op.column, str(op), left, right)
+        left, (_, op, line, col), right = c
+        return N.BinOp(line, col, op, left, right)
 
     def unop(self, c):
-        op, operand = c
-        return N.UnOp(op.line, op.column, str(op), operand)
+        (_, op, line, col), operand = c
+        return N.UnOp(line, col, op, operand)
 
     def preinc(self, c):
-        op, target = c
-        self._lvalue(target, str(op))
+        (_, op, line, col), target = c
+        self._lvalue(target, op)
         name = target.name if type(target) is N.Var else None
-        return N.IncDec(op.line, op.column, name, str(op), True, target)
+        return N.IncDec(line, col, name, op, True, target)
 
     def postinc(self, c):
-        target, op = c
-        self._lvalue(target, str(op))
+        target, (_, op, line, col) = c
+        self._lvalue(target, op)
         name = target.name if type(target) is N.Var else None
-        return N.IncDec(op.line, op.column, name, str(op), False, target)
+        return N.IncDec(line, col, name, op, False, target)
 
     def number(self, c):
-        tok = c[0]
-        value = float(tok)
-        if math.isinf(value):
-            raise self._err("number out of range", tok.line, tok.column)
-        return N.Num(tok.line, tok.column, value)
+        _, text, line, col = c[0]
+        value = float(text)
+        if value == _INF:
+            raise self._err("number out of range", line, col)
+        return N.Num(line, col, value)
 
     def string(self, c):
         tok = c[0]
-        return N.Str(tok.line, tok.column, self._unescape(tok))
+        return N.Str(tok[2], tok[3], self._unescape(tok))
 
     def var(self, c):
-        tok = c[0]
-        return N.Var(tok.line, tok.column, str(tok))
+        _, name, line, col = c[0]
+        return N.Var(line, col, name)
 
     def call(self, c):
-        name, args = c
-        return N.Call(name.line, name.column, str(name), args)
+        (_, name, line, col), args = c
+        return N.Call(line, col, name, args)
 
     def args(self, c):
-        return list(c)
+        return c
 
     def _unescape(self, tok):
-        body = str(tok)[1:-1]
+        _, text, line, col = tok
+        body = text[1:-1]
         if "\\" not in body:
             return body
         out, i = [], 0
@@ -225,7 +219,7 @@ class _Builder(Transformer):
                 nxt = body[i + 1]
                 if nxt not in _ESCAPES:
                     raise self._err(f"unknown escape sequence '\\{nxt}' in string",
-                                    tok.line, tok.column + i + 1)
+                                    line, col + i + 1)
                 out.append(_ESCAPES[nxt])
                 i += 2
             else:
@@ -236,6 +230,7 @@ class _Builder(Transformer):
 
 _LARK = None
 _BUILDER = _Builder(None)
+_INF = math.inf
 
 
 def _lark():
@@ -244,29 +239,8 @@ def _lark():
         with open(GRAMMAR_FILE, encoding="utf-8") as f:
             grammar = f.read()
         _LARK = Lark(grammar, parser="lalr", lexer="basic", propagate_positions=False,
-                     maybe_placeholders=False, transformer=_BUILDER)
+                     maybe_placeholders=False)
     return _LARK
-
-
-class Tok:
-    """A token: lighter than lark's, with the attributes the builder reads."""
-
-    __slots__ = ("type", "value", "line", "column")
-
-    def __init__(self, type_, value, line, column):
-        self.type = type_
-        self.value = value
-        self.line = line
-        self.column = column
-
-    def __str__(self):
-        return self.value
-
-    def __float__(self):
-        return float(self.value)
-
-    def __repr__(self):
-        return f"Tok({self.type}, {self.value!r}, {self.line}:{self.column})"
 
 
 _OPERATORS = ["||", "&&", "==", "!=", ">=", "<=", "++", "--", "+=", "-=", "*=", "/=",
@@ -285,10 +259,51 @@ _TOKEN_RE = re.compile(r"""[ \t\f\r]*(?:
 )""", re.VERBOSE)
 
 
-class _Tables:
-    """What the fast driver needs from lark: terminal names and the LALR table."""
+def _reduction(rule, builder):
+    """What reducing ``rule`` makes of the values it pops (a list): the
+    builder's method called on the children lark's tree builder would keep
+    (its anonymous terminals filtered out, the lists of its ``_x`` repetition
+    rules spliced in), compiled once into one small function; ``None`` for a
+    pass-through ``?a: b``."""
+    expansion = rule.expansion
+    keep_all = rule.options.keep_all_tokens
+    parts = []
+    for i, sym in enumerate(expansion):
+        if keep_all or not (sym.is_term and sym.filter_out):
+            spliced = not sym.is_term and sym.name.startswith("_")
+            parts.append(f"*c[{i}]" if spliced else f"c[{i}]")
+    origin = str(rule.origin.name)
+    method = getattr(builder, rule.alias or origin, None)
+    single = rule.options.expand1 and not rule.alias
+    if single and len(parts) == 1 and parts[0][0] != "*":
+        if len(expansion) == 1:
+            return None
+        src = f"lambda c: {parts[0]}"
+    elif method is None:
+        # a repetition rule ("x*" becomes __rule_star_N): its value is the
+        # list of its kept children, grown in place when it is left-recursive
+        if not origin.startswith("_"):                    # pragma: no cover
+            raise RuntimeError(f"grammar rule {origin!r} has no builder method")
+        if parts and parts[0] == "*c[0]" and str(expansion[0].name) == origin:
+            rest = ", ".join(parts[1:])
+            src = (f"lambda c: (c[0].append({rest}), c[0])[1]" if len(parts) == 2
+                   else f"lambda c: (c[0].extend(({rest},)), c[0])[1]")
+        else:
+            src = f"lambda c: [{', '.join(parts)}]"
+    elif parts == [f"c[{i}]" for i in range(len(expansion))] and not single:
+        return method                   # every child kept: the popped list as it is
+    elif single:                                          # pragma: no cover
+        src = f"lambda c: (lambda f: f[0] if len(f) == 1 else m(f))([{', '.join(parts)}])"
+    else:
+        src = f"lambda c: m([{', '.join(parts)}])"
+    return eval(src, {"m": method})
 
-    def __init__(self, lk):
+
+class _Tables:
+    """What the fast driver needs from lark: terminal names, the LALR table
+    and each rule's reduction (:func:`_reduction`)."""
+
+    def __init__(self, lk, builder):
         import re as _re
         self.keywords, self.ops = {}, {}
         for t in lk.terminals:
@@ -305,12 +320,8 @@ class _Tables:
                     break
         inner = lk.parser.parser.parser
         table = inner.parse_table
-        rules = {}
-        for rule, cb in inner.callbacks.items():
-            if rule.options.expand1 and not rule.alias and len(rule.expansion) == 1 \
-                    and not rule.expansion[0].is_term:
-                cb = None         # "?a: b": b's value is a's, no call (most reductions)
-            rules[rule] = (len(rule.expansion), str(rule.origin.name), cb)
+        rules = {rule: (len(rule.expansion), str(rule.origin.name), _reduction(rule, builder))
+                 for rule in inner.callbacks}
         # plain-str keys and precomputed reductions: the driver's hot loop
         # then does no lark object comparisons
         self.states = {
@@ -320,7 +331,7 @@ class _Tables:
         self.start = table.start_states["start"]
         self.end = table.end_states["start"]
         self.terminal_names = {t.name for t in lk.terminals}
-        self.chains = {}         # (below, top, token) -> top after pass-throughs
+        self.gotos = {}          # (below, rule, token) -> top after the goto (_goto)
 
 
 _TABLES = None
@@ -329,12 +340,13 @@ _TABLES = None
 def _tables():
     global _TABLES
     if _TABLES is None:
-        _TABLES = _Tables(_lark())
+        _TABLES = _Tables(_lark(), _BUILDER)
     return _TABLES
 
 
 def _tokens(text, tables, err):
-    """Yield :class:`Tok` for ``text``; comments and blanks are skipped."""
+    """Yield the tokens of ``text``, ``(type, value, line, column)`` tuples;
+    comments and blanks are skipped."""
     keywords, ops = tables.keywords, tables.ops
     match = _TOKEN_RE.match
     pos, n, line, line_start = 0, len(text), 1, 0
@@ -352,17 +364,16 @@ def _tokens(text, tables, err):
         end = m.end()
         if kind == "op":                  # the common kinds first
             value = m[kind]
-            yield Tok(ops[value], value, line, end - len(value) - line_start + 1)
+            yield ops[value], value, line, end - len(value) - line_start + 1
         elif kind == "NAME":
             value = intern(m[kind])       # one string per name, not per use
-            yield Tok(keywords.get(value, "NAME"), value, line,
-                      end - len(value) - line_start + 1)
+            yield keywords.get(value, "NAME"), value, line, end - len(value) - line_start + 1
         elif kind == "nl":
             line += 1
             line_start = end
         elif kind == "NUMBER" or kind == "STRING":
             value = m[kind]
-            yield Tok(kind, value, line, end - len(value) - line_start + 1)
+            yield kind, value, line, end - len(value) - line_start + 1
         elif kind == "comment":
             start = m.start(kind)
             close = text.find("*/", end)
@@ -374,20 +385,20 @@ def _tokens(text, tables, err):
                 line += nls
                 line_start = text.rfind("\n", start, end) + 1
         pos = end                         # (a line comment: nothing to do)
-    yield Tok("$END", "", line, pos - line_start + 1)
+    yield "$END", "", line, pos - line_start + 1
 
 
 def _drive(tokens, tables, err, lark_names):
-    """The LALR(1) loop over lark's parse table, calling the builder's callbacks."""
+    """The LALR(1) loop over lark's parse table, calling the reductions."""
     states = tables.states
-    chains = tables.chains
+    gotos = tables.gotos
     state_stack = [tables.start]
     value_stack = []
     end_state = tables.end
     push_state = state_stack.append
     push_value = value_stack.append
     for tok in tokens:
-        ttype = tok.type
+        ttype = tok[0]
         while True:
             try:
                 shift, arg = states[state_stack[-1]][ttype]
@@ -398,35 +409,40 @@ def _drive(tokens, tables, err, lark_names):
                 push_value(tok)
                 break
             size, origin, callback = arg
-            if callback is None:
-                # "?a: b": the value stays on the stack and only the top state
-                # changes; a chain of them (an operand climbing the precedence
-                # levels) depends on the state below, the top one and the
-                # token alone: it is looked up once, then remembered
-                key = (state_stack[-2], state_stack[-1], ttype)
-                top = chains.get(key)
+            # the goto after the reduction, and the pass-through reductions
+            # ("?a: b", no call) that follow it, depend on the state below
+            # the rule's children, the rule and the token alone: looked up
+            # once, then remembered (most reductions are such chains)
+            if size == 1:
+                value_stack[-1] = callback([value_stack[-1]])
+                key = (state_stack[-2], origin, ttype)
+                top = gotos.get(key)
                 if top is None:
-                    top = chains[key] = _chain_end(states, key)
+                    top = gotos[key] = _goto(states, key)
                 state_stack[-1] = top
-                continue
-            if size:
-                children = value_stack[-size:]
-                del state_stack[-size:]
-                del value_stack[-size:]
             else:
-                children = []
-            new_state = states[state_stack[-1]][origin][1]
-            push_state(new_state)
-            push_value(callback(children))
-            if new_state == end_state and ttype == "$END":
+                if size:
+                    children = value_stack[-size:]
+                    del state_stack[-size:]
+                    del value_stack[-size:]
+                else:
+                    children = []
+                key = (state_stack[-1], origin, ttype)
+                top = gotos.get(key)
+                if top is None:
+                    top = gotos[key] = _goto(states, key)
+                push_state(top)
+                push_value(callback(children))
+            if top == end_state and ttype == "$END":
                 return value_stack[-1]
     raise err("unexpected end of input", 1, 1, Incomplete)
 
 
-def _chain_end(states, key):
-    """The top state after the pass-through reductions that ``key`` (state
-    below, top state, token) starts."""
-    below, top, ttype = key
+def _goto(states, key):
+    """The state on top after reducing ``origin`` over state ``below`` with
+    ``ttype`` next: the goto, then the pass-through reductions it starts."""
+    below, origin, ttype = key
+    top = states[below][origin][1]
     while True:
         action = states[top].get(ttype)
         if action is None or action[0] or action[1][2] is not None:
@@ -435,14 +451,15 @@ def _chain_end(states, key):
 
 
 def _syntax_error(tok, actions, err, lark_names):
-    if tok.type == "$END":
-        raise err("unexpected end of input", tok.line, tok.column, Incomplete)
+    ttype, value, line, col = tok
+    if ttype == "$END":
+        raise err("unexpected end of input", line, col, Incomplete)
     expected = sorted(lark_names.get(t, t) for t in actions if t.isupper() or t == "$END")
     hint = ""
     if expected and len(expected) <= 4:
         hint = "; expected " + " or ".join(expected)
-    what = tok.value if tok.type != "STRING" else "string"
-    raise err(f"syntax error: unexpected '{what}'{hint}", tok.line, tok.column)
+    what = value if ttype != "STRING" else "string"
+    raise err(f"syntax error: unexpected '{what}'{hint}", line, col)
 
 
 from lark.parsers.lalr_analysis import Shift as _SHIFT  # noqa: E402
