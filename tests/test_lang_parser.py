@@ -5,7 +5,9 @@ each rule's reduction is compiled once from the grammar (``_reduction``):
 the builder's method gets the children lark's own tree builder would keep.
 These tests hold that to lark itself: lark's standard LALR parser, with an
 embedded transformer calling the same builder methods, builds the same
-syntax tree from every sample and from a program that uses every rule.
+syntax tree from every sample and from a program that uses every rule; and
+the lexer's fast cut of a line gives the tokens (and the errors) of its
+exact path, one match at a time.
 """
 
 from __future__ import annotations
@@ -13,10 +15,11 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings, strategies as st
 from lark import Lark, Token, Transformer
 
 from script_addon.errors import ScriptSyntaxError
-from script_addon.lang import nodes as N, parser
+from script_addon.lang import lexer, nodes as N, parser
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -112,3 +115,67 @@ def test_reductions_splice_repetitions_and_pass_through():
     rules = {r.alias or str(r.origin.name): r for r in parser._lark().rules
              if len(r.expansion) == 1 and not r.expansion[0].is_term}
     assert parser._reduction(rules["postfix"], parser._BUILDER) is None
+
+
+# ---------------------------------------------------------------- the lexer
+def _exact_tokens(text):
+    """The tokens of ``text`` lexed one match at a time throughout (the
+    lexer's exact path, which the fast cut of a line must agree with)."""
+    tables = parser._tables()
+    out, pos, i, n = [], 0, 0, text.count("\n") + 1
+    while i < n:
+        toks, pos, i = lexer._exact(text, pos, i + 1, tables.keywords, tables.ops, _fail)
+        out += toks
+    return out + [("$END", "", n, len(text.split("\n")[-1]) + 1)]
+
+
+def _fast_tokens(text):
+    tables = parser._tables()
+    return [t for line in lexer.lines(text, tables.keywords, tables.ops, _fail) for t in line]
+
+
+def _outcome(fn, text):
+    try:
+        return fn(text)
+    except ScriptSyntaxError as e:
+        return (type(e).__name__, e.message, e.line, e.col)
+
+
+LEXER_CASES = [
+    "a = 1;\n", "a = 1;   \n\t b=2 ;\t\n", "a = 1;\r\nb = 2; // c\r\n", "x = .5 + 1. + 1.e3 + 2e-3;",
+    "s = \"a // b /* c\"; // tail /* not a comment */", "/* a\nb */ c = 1; /* d */ e = 2;\n f = 3;",
+    "a = b /* x */ + c; // y\n// z\n", "q = \"esc \\\" \\n\" + r;", "a.x = b[1].y;\n\n\n",
+    "a = 1 @ 2;", "x = \"abc", "y = 1;\n/* open", "a\v= 1;", "b = 1 \\ 2;", "\t\f", "",
+    "// only a comment", "c = 1;// touching", "n = 2x + 3.y;", "a = 1; /**/ b = 2;",
+]
+
+
+@pytest.mark.parametrize("text", LEXER_CASES)
+def test_fast_lines_lex_as_the_exact_path(text):
+    assert _outcome(_fast_tokens, text) == _outcome(_exact_tokens, text)
+
+
+def test_fast_lines_lex_every_sample_as_the_exact_path():
+    for path in sorted((ROOT / "samples").glob("*.s")):
+        text = path.read_text(encoding="utf-8")
+        assert _fast_tokens(text) == _exact_tokens(text), path.name
+
+
+@settings(max_examples=400, deadline=None)
+@given(st.lists(st.sampled_from(["a", "b1", "for", " ", "\t", "\r", "\n", "1", ".5", "2e3",
+                                 "\"s\"", "\"t", "\\", "/", "*", "//", "/*", "*/", "+", "=",
+                                 "==", ";", "(", ")", "@", "\v", "."]), max_size=30))
+def test_fast_lines_lex_random_text_as_the_exact_path(parts):
+    text = "".join(parts)
+    assert _outcome(_fast_tokens, text) == _outcome(_exact_tokens, text)
+
+
+def test_long_blank_runs_lex_in_linear_time():
+    """A line of a million blanks, before the end or before a bad character,
+    is cut at once (a cut that retried at every blank would take hours)."""
+    toks = _fast_tokens("a = 1;" + " " * 1_000_000)
+    assert [t[1] for t in toks] == ["a", "=", "1", ";", ""]
+    with pytest.raises(ScriptSyntaxError) as e:
+        _fast_tokens("a = 1;" + " " * 1_000_000 + "@")
+    assert (e.value.line, e.value.col) == (1, 1_000_007)
+    assert "unexpected character '@'" in e.value.message

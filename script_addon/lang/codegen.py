@@ -26,7 +26,7 @@ from . import names
 from . import nodes as N
 from .activation import activation_frame
 from .data import DataCompiler
-from .exprgen import ExprGen
+from .exprgen import MAX_DEPTH, ExprGen
 from .pyast import LOAD, STORE, at, call, const, function, spread
 from .types import TYPE_WORDS, is_array
 
@@ -145,10 +145,17 @@ class CodeGen(ExprGen, DataCompiler):
     # ------------------------------------------------------------- statements
     def stmt(self, s, scope):
         """The Python statements of Script statement ``s`` (a list)."""
-        fn = STATEMENTS.get(type(s))
+        fn = STATEMENTS.get(s.__class__)
         if fn is None:                                        # pragma: no cover
             raise self.error(s, f"unsupported statement {type(s).__name__}")
-        return self.nested(s, "statements", fn, self, s, scope)
+        self.depth += 1                  # nested(s, "statements", ...), written out
+        if self.depth > MAX_DEPTH:
+            self.depth = 0
+            raise self.error(s, f"statements nested too deeply (more than {MAX_DEPTH} levels)")
+        try:
+            return fn(self, s, scope)
+        finally:
+            self.depth -= 1
 
     def s_expr(self, s, scope):
         e = s.expr

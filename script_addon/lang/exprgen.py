@@ -52,10 +52,19 @@ class ExprGen:
 
     def _value(self, e, scope):
         """(python expression, type) of a Script expression."""
-        fn = EXPRESSIONS.get(type(e))
+        fn = EXPRESSIONS.get(e.__class__)
         if fn is None:                                        # pragma: no cover
             raise self.error(e, f"not an expression: {type(e).__name__}")
-        return self.nested(e, "expression", fn, self, e, scope)
+        # nested(e, "expression", fn, ...) written out: the generator's
+        # hottest call (the same counter, the same error)
+        self.depth += 1
+        if self.depth > MAX_DEPTH:
+            self.depth = 0
+            raise self.error(e, f"expression nested too deeply (more than {MAX_DEPTH} levels)")
+        try:
+            return fn(self, e, scope)
+        finally:
+            self.depth -= 1
 
     # ------------------------------------------------------------ names
     def _load_name(self, n, name, scope):
@@ -145,6 +154,20 @@ class ExprGen:
 
     # ------------------------------------------------------------ arithmetic
     def _numeric(self, e, scope, op):
+        cls = e.__class__
+        if self.depth < MAX_DEPTH:
+            # the common operands without a call of _value: what expr_num and
+            # expr_var give a number and a real variable (below the guard's
+            # limit they cannot raise)
+            if cls is N.Num:
+                return at(ast.Constant(e.value), e)
+            if cls is N.Var:
+                name = e.name
+                t = scope.locals.get(name)
+                if t is None:
+                    t = self.check.visible.get(name)
+                if t == "real":
+                    return at(ast.Name(VAR + name, LOAD), e)
         value, t = self._value(e, scope)
         if t == "real":
             return value

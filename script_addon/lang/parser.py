@@ -1,22 +1,25 @@
 """Parser: the LALR grammar in ``script.lark`` turned into :mod:`nodes`.
 
-The lark parser runs with an embedded transformer, so no intermediate parse
-tree is built. Syntax errors become :class:`ScriptSyntaxError` with the file,
-line and column; :class:`Incomplete` marks input that ends in the middle of a
-statement (the interactive interpreter then reads another line).
+lark builds the grammar's LALR(1) table once; the tokens come from
+:mod:`.lexer`, and a loop of its own (:func:`_drive`) runs the table. Each
+rule's reduction is compiled once (:func:`_reduction`) into a call of the
+builder's method on the children lark's tree builder would keep, so no
+parse tree and no lark object is made per token. Syntax errors become
+:class:`ScriptSyntaxError` with the file, line and column;
+:class:`Incomplete` marks input that ends in the middle of a statement (the
+interactive interpreter then reads another line).
 """
 
 from __future__ import annotations
 
 import math
 import os
-import re
-from sys import intern
 
 from lark import Lark
 
 from ..errors import ScriptSyntaxError, line_of
 from . import nodes as N
+from .lexer import OPERATORS, Incomplete, lines as _lines
 
 GRAMMAR_FILE = os.path.join(os.path.dirname(__file__), "script.lark")
 #: Characters in one program unit: 8 MiB. Parsing keeps about 0.8 KB of syntax
@@ -25,11 +28,6 @@ GRAMMAR_FILE = os.path.join(os.path.dirname(__file__), "script.lark")
 MAX_SOURCE = 8 * 1024 * 1024
 _ESCAPES = {"n": "\n", "t": "\t", '"': '"', "\\": "\\", "r": "\r", "0": "\0",
             "a": "\a", "b": "\b", "f": "\f", "v": "\v", "'": "'"}
-
-
-
-class Incomplete(ScriptSyntaxError):
-    """The input ended before the statement did."""
 
 
 class _Builder:
@@ -243,22 +241,6 @@ def _lark():
     return _LARK
 
 
-_OPERATORS = ["||", "&&", "==", "!=", ">=", "<=", "++", "--", "+=", "-=", "*=", "/=",
-              "%=", "^=", ">", "<", "+", "-", "*", "/", "%", "^", "!", "=", ",", ";",
-              "(", ")", "{", "}", "[", "]", "."]
-# the blanks before a token are part of its match (one match per token)
-_BLANKS = re.compile(r"[ \t\f\r]*")
-_TOKEN_RE = re.compile(r"""[ \t\f\r]*(?:
-    (?P<nl>\n)
-  | (?P<comment>/\*)
-  | (?P<line_comment>//[^\n]*)
-  | (?P<NUMBER>(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+]?\d+)?)
-  | (?P<NAME>[A-Za-z_][A-Za-z0-9_]*)
-  | (?P<STRING>"(?:[^"\\\n]|\\.)*")
-  | (?P<op>""" + "|".join(re.escape(o) for o in _OPERATORS) + r""")
-)""", re.VERBOSE)
-
-
 def _reduction(rule, builder):
     """What reducing ``rule`` makes of the values it pops (a list): the
     builder's method called on the children lark's tree builder would keep
@@ -310,7 +292,7 @@ class _Tables:
             if t.pattern.type == "str":
                 if t.pattern.value[:1].isalpha():
                     self.keywords[t.pattern.value] = t.name
-        for op in _OPERATORS:
+        for op in OPERATORS:
             for t in lk.terminals:
                 pat = t.pattern
                 if (pat.type == "str" and pat.value == op) or (
@@ -344,52 +326,9 @@ def _tables():
     return _TABLES
 
 
-def _tokens(text, tables, err):
-    """Yield the tokens of ``text``, ``(type, value, line, column)`` tuples;
-    comments and blanks are skipped."""
-    keywords, ops = tables.keywords, tables.ops
-    match = _TOKEN_RE.match
-    pos, n, line, line_start = 0, len(text), 1, 0
-    while pos < n:
-        m = match(text, pos)
-        if m is None:
-            pos = _BLANKS.match(text, pos).end()
-            if pos == n:
-                break
-            col = pos - line_start + 1
-            if text[pos] == '"':
-                raise err("unterminated string", line, col)
-            raise err(f"unexpected character {text[pos]!r}", line, col)
-        kind = m.lastgroup
-        end = m.end()
-        if kind == "op":                  # the common kinds first
-            value = m[kind]
-            yield ops[value], value, line, end - len(value) - line_start + 1
-        elif kind == "NAME":
-            value = intern(m[kind])       # one string per name, not per use
-            yield keywords.get(value, "NAME"), value, line, end - len(value) - line_start + 1
-        elif kind == "nl":
-            line += 1
-            line_start = end
-        elif kind == "NUMBER" or kind == "STRING":
-            value = m[kind]
-            yield kind, value, line, end - len(value) - line_start + 1
-        elif kind == "comment":
-            start = m.start(kind)
-            close = text.find("*/", end)
-            if close < 0:
-                raise err("unterminated comment", line, start - line_start + 1, Incomplete)
-            end = close + 2
-            nls = text.count("\n", start, end)
-            if nls:
-                line += nls
-                line_start = text.rfind("\n", start, end) + 1
-        pos = end                         # (a line comment: nothing to do)
-    yield "$END", "", line, pos - line_start + 1
-
-
 def _drive(tokens, tables, err, lark_names):
-    """The LALR(1) loop over lark's parse table, calling the reductions."""
+    """The LALR(1) loop over lark's parse table, calling the reductions;
+    ``tokens`` yields lists of tokens (:func:`.lexer.lines`)."""
     states = tables.states
     gotos = tables.gotos
     state_stack = [tables.start]
@@ -397,44 +336,45 @@ def _drive(tokens, tables, err, lark_names):
     end_state = tables.end
     push_state = state_stack.append
     push_value = value_stack.append
-    for tok in tokens:
-        ttype = tok[0]
-        while True:
-            try:
-                shift, arg = states[state_stack[-1]][ttype]
-            except KeyError:
-                _syntax_error(tok, states[state_stack[-1]], err, lark_names)
-            if shift:
-                push_state(arg)
-                push_value(tok)
-                break
-            size, origin, callback = arg
-            # the goto after the reduction, and the pass-through reductions
-            # ("?a: b", no call) that follow it, depend on the state below
-            # the rule's children, the rule and the token alone: looked up
-            # once, then remembered (most reductions are such chains)
-            if size == 1:
-                value_stack[-1] = callback([value_stack[-1]])
-                key = (state_stack[-2], origin, ttype)
-                top = gotos.get(key)
-                if top is None:
-                    top = gotos[key] = _goto(states, key)
-                state_stack[-1] = top
-            else:
-                if size:
-                    children = value_stack[-size:]
-                    del state_stack[-size:]
-                    del value_stack[-size:]
+    for line in tokens:            # (the lexer's lists of tokens)
+        for tok in line:
+            ttype = tok[0]
+            while True:
+                try:
+                    shift, arg = states[state_stack[-1]][ttype]
+                except KeyError:
+                    _syntax_error(tok, states[state_stack[-1]], err, lark_names)
+                if shift:
+                    push_state(arg)
+                    push_value(tok)
+                    break
+                size, origin, callback = arg
+                # the goto after the reduction, and the pass-through reductions
+                # ("?a: b", no call) that follow it, depend on the state below
+                # the rule's children, the rule and the token alone: looked up
+                # once, then remembered (most reductions are such chains)
+                if size == 1:
+                    value_stack[-1] = callback([value_stack[-1]])
+                    key = (state_stack[-2], origin, ttype)
+                    top = gotos.get(key)
+                    if top is None:
+                        top = gotos[key] = _goto(states, key)
+                    state_stack[-1] = top
                 else:
-                    children = []
-                key = (state_stack[-1], origin, ttype)
-                top = gotos.get(key)
-                if top is None:
-                    top = gotos[key] = _goto(states, key)
-                push_state(top)
-                push_value(callback(children))
-            if top == end_state and ttype == "$END":
-                return value_stack[-1]
+                    if size:
+                        children = value_stack[-size:]
+                        del state_stack[-size:]
+                        del value_stack[-size:]
+                    else:
+                        children = []
+                    key = (state_stack[-1], origin, ttype)
+                    top = gotos.get(key)
+                    if top is None:
+                        top = gotos[key] = _goto(states, key)
+                    push_state(top)
+                    push_value(callback(children))
+                if top == end_state and ttype == "$END":
+                    return value_stack[-1]
     raise err("unexpected end of input", 1, 1, Incomplete)
 
 
@@ -498,4 +438,4 @@ def parse(text: str, filename: str = "<input>", line_offset: int = 0):
 
     tables = _tables()
     _BUILDER._err = err
-    return _drive(_tokens(text, tables, err), tables, err, _names())
+    return _drive(_lines(text, tables.keywords, tables.ops, err), tables, err, _names())
