@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
+from functools import cached_property
 
 KINDS = {"r": "real", "s": "string", "k": "track", "e": "event", "v": "vector",
          "x": "array", "a": "any"}
@@ -54,11 +55,11 @@ class Builtin:
     params: tuple = field(default=(), compare=False)
     reserved: bool = True       # False: Script names may hide it (SPEC §14)
 
-    @property
+    @cached_property             # (the compiler asks at every call it compiles)
     def min_args(self) -> int:
         return sum(1 for p in self.params if p.mode in ("", "+"))
 
-    @property
+    @cached_property
     def max_args(self):
         """Largest argument count, or None for a variadic built-in."""
         if any(p.mode in ("*", "+") for p in self.params):

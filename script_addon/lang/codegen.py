@@ -26,7 +26,7 @@ from . import names
 from . import nodes as N
 from .activation import activation_frame
 from .data import DataCompiler
-from .exprgen import MAX_DEPTH, ExprGen
+from .exprgen import MAX_DEPTH, VAR, ExprGen
 from .pyast import LOAD, STORE, at, call, const, function, spread
 from .types import TYPE_WORDS, is_array
 
@@ -81,12 +81,15 @@ class CodeGen(ExprGen, DataCompiler):
         for d in p.locals:
             for item in d.items:
                 t = scope.locals[item.name]
+                target = ast.Name(VAR + item.name, STORE)
                 if item.init is not None:
                     value = self._coerce(item.init, t, scope, f"'{item.name}'")
                 else:
                     value = self.default_value(t)
-                out.append(spread(_assign(ast.Name(id=names.var(item.name), ctx=STORE), value),
-                                  item))
+                    if value.__class__ is ast.Constant:       # (what spread gives it)
+                        out.append(at(ast.Assign([at(target, item)], at(value, item)), item))
+                        continue
+                out.append(spread(_assign(target, value), item))
         return out
 
     def _function(self, p, scope):
@@ -303,9 +306,12 @@ class CodeGen(ExprGen, DataCompiler):
     # ------------------------------------------------------------ assignment
     def _assign_stmt(self, n, name, op, value_node, scope):
         target_type = self.check.target_type(n, name, scope, creating=(op == "="))
-        value = self._assigned_value(n, name, op, value_node, target_type, scope)
+        if op == "=":                    # (what _assigned_value gives, one call less)
+            value = self._coerce(value_node, target_type, scope, f"'{name}'")
+        else:
+            value = self._assigned_value(n, name, op, value_node, target_type, scope)
         target = self._store_name(n, name, scope)
-        return [_assign(target, value, n)]
+        return [at(ast.Assign([target], value), n)]
 
 
 #: The generator of each statement node type.

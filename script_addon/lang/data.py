@@ -20,12 +20,21 @@ from . import names
 from . import nodes as N
 from .checker import RETURNS as _RETURNS
 from .exprgen import CHECKERS
-from .pyast import at as _loc, call as _call, name as _name, sub as _sub
+from .pyast import at as _loc, call as _call, fix_locations, name as _name, sub as _sub
 from .symbols import value_type
 from .types import VECTOR_ZERO, TYPE_WORDS, is_array
 
 _VOPS = ("+", "-", "*", "/")
 _KIND_TYPES = {"r": "real", "s": "string", "k": "track", "e": "event", "v": "vector"}
+
+
+def _placed(py):
+    """``py`` (placed) with every node below it that has no place yet at its
+    nearest placed ancestor's: what the batch's whole-tree fix_locations
+    would give them (lang/compiler.py), done here on the small tree, so that
+    a batch with vectors or arrays compiles at the first try."""
+    fix_locations(py)
+    return py
 
 
 def _simple(a):
@@ -146,7 +155,8 @@ class DataCompiler:
         operators of a tree like ``p + v * dt`` are fused per component, each
         operand that is not a plain name evaluated once (in component 0, left
         to right)."""
-        return _loc(ast.Tuple(elts=self.components(e, scope), ctx=ast.Load()), e), "vector"
+        return _placed(_loc(ast.Tuple(elts=self.components(e, scope), ctx=ast.Load()), e)), \
+            "vector"
 
     def components(self, e, scope):
         t = type(e)
@@ -231,7 +241,7 @@ class DataCompiler:
         return _loc(ast.Tuple(elts=elts, ctx=ast.Load()), n)
 
     def vector_neg(self, e, scope):
-        return _loc(ast.Tuple(elts=self.components(e, scope), ctx=ast.Load()), e)
+        return _placed(_loc(ast.Tuple(elts=self.components(e, scope), ctx=ast.Load()), e))
 
     # ------------------------------------------------------------ places
     def place(self, target, scope, what="'='"):
@@ -282,14 +292,14 @@ class DataCompiler:
                 C = [_sub(cur.use(), i) for i in range(3)]
                 R = self.components(value_node, scope)
                 pyop = ast.Add if sym == "+" else ast.Sub
-                return _loc(ast.Tuple(elts=[ast.BinOp(left=C[i], op=pyop(), right=R[i])
-                                            for i in range(3)], ctx=ast.Load()), n)
+                return _placed(_loc(ast.Tuple(elts=[ast.BinOp(left=C[i], op=pyop(), right=R[i])
+                                                    for i in range(3)], ctx=ast.Load()), n))
             if sym in "+-":
                 right, rt = self._value(value_node, scope)
-                return self.vector_arith(n, sym, current(), "vector", right, rt)
+                return _placed(self.vector_arith(n, sym, current(), "vector", right, rt))
             if sym in "*/":
                 right = self._numeric(value_node, scope, op)
-                return self.vector_arith(n, sym, current(), "vector", right, "real")
+                return _placed(self.vector_arith(n, sym, current(), "vector", right, "real"))
             raise self.error(n, f"'{op}' is not defined for vectors (use += -= *= /=)")
         if ptype != "real":
             raise self.error(n, f"'{op}' needs a number, but {what} is "
@@ -335,7 +345,7 @@ class DataCompiler:
         p = self.place(e.target, scope)
         binds = []
         expr = self.store(e, p, e.op, e.value, scope, binds)
-        return _seq_at(binds, expr, e), value_type(self.place_type(p))
+        return _placed(_seq_at(binds, expr, e)), value_type(self.place_type(p))
 
     def assign_stmts(self, e, scope):
         p = self.place(e.target, scope)
@@ -359,10 +369,10 @@ class DataCompiler:
                                                     ast.Constant(value=label)], node))
             test = ast.Compare(left=_copy(k), ops=[ast.In()], comparators=[_copy(c)])
             out.append(ast.If(test=test, body=[store], orelse=[bad]))
-            return [_loc(s, e) for s in out]
+            return [_placed(_loc(s, e)) for s in out]
         binds = []
         expr = self.store(e, p, e.op, e.value, scope, binds)
-        return [_loc(ast.Expr(value=_seq(binds, expr)), e)]
+        return [_placed(_loc(ast.Expr(value=_seq(binds, expr)), e))]
 
     def incdec_expr(self, e, scope):
         p = self.place(e.target, scope, f"'{e.op}'")
@@ -383,7 +393,7 @@ class DataCompiler:
         if not e.prefix:
             expr = ast.Subscript(value=ast.Tuple(elts=[expr, _name(old)], ctx=ast.Load()),
                                  slice=ast.Constant(value=1), ctx=ast.Load())
-        return _seq_at(binds, expr, e), "real"
+        return _placed(_seq_at(binds, expr, e)), "real"
 
     # ------------------------------------------------------------ built-ins
     def builtin_call(self, e, b, scope):
@@ -395,18 +405,19 @@ class DataCompiler:
             value, t = self._value(a, scope)
             if t == "vector" and kind == "r" and (hi is None or pos + 3 <= hi) and \
                     b.kind_of_arg(pos + 1) == "r" and b.kind_of_arg(pos + 2) == "r":
-                args.append(ast.Starred(value=value, ctx=ast.Load()))   # three reals
+                args.append(_loc(ast.Starred(value=value, ctx=ast.Load()), e))   # three reals
                 pos += 3
                 continue
             pos += 1
-            what = f"argument {i + 1} of '{name}'"
-            if is_array(t) and kind != "x":
-                raise self.error(a, f"{what} cannot be an array (pass an element)")
+            if kind != "x" and is_array(t):
+                raise self.error(a, f"argument {i + 1} of '{name}' cannot be an array "
+                                    "(pass an element)")
             if kind == "a":
                 args.append(value)
             elif kind == "x":
                 if not is_array(t):
-                    raise self.error(a, f"{what} needs an array, not {TYPE_WORDS[t]}")
+                    raise self.error(a, f"argument {i + 1} of '{name}' needs an array, "
+                                        f"not {TYPE_WORDS[t]}")
                 args.append(value)
             else:
                 want = _KIND_TYPES[kind]
@@ -415,8 +426,8 @@ class DataCompiler:
                 elif t == "any":
                     args.append(_call(CHECKERS[want], [value], a))
                 else:
-                    raise self.error(a, f"{what} needs {TYPE_WORDS[want]}, not "
-                                        f"{TYPE_WORDS[t]}")
+                    raise self.error(a, f"argument {i + 1} of '{name}' needs "
+                                        f"{TYPE_WORDS[want]}, not {TYPE_WORDS[t]}")
         if pos < b.min_args or (hi is not None and pos > hi):
             vec = " (a vector counts as three)" if pos != len(e.args) else ""
             raise self.error(e, f"built-in '{name}' takes {b.arity_text()} "
@@ -432,4 +443,4 @@ class DataCompiler:
             raise self.error(s.target, "start can only be assigned to an event")
         binds = []
         expr = self.store(s, p, None, None, scope, binds, lambda cur: call)
-        return [_loc(ast.Expr(value=_seq(binds, expr)), s)]
+        return [_placed(_loc(ast.Expr(value=_seq(binds, expr)), s))]

@@ -22,6 +22,9 @@ from .types import TYPE_WORDS, is_array
 MAX_DEPTH = 300          # nesting of expressions and statements
 CHAIN_CHUNK = 100        # left-associative chains longer than this are split
 LEFT_ARITH = ("+", "-", "*", "/", "%")
+ARITH_OPS = frozenset(("+", "-", "*", "/", "%", "^"))
+FAST_HEIGHT = 32         # the arithmetic fast path's trees (far below CHAIN_CHUNK
+FAST_DEPTH = MAX_DEPTH - 2 * FAST_HEIGHT   # and, from here, below MAX_DEPTH)
 LOGIC = ("&&", "||")
 ARITH = {"+": ast.Add, "-": ast.Sub, "*": ast.Mult, "/": ast.Div}
 RELOPS = {"<": ast.Lt, "<=": ast.LtE, ">": ast.Gt, ">=": ast.GtE,
@@ -29,6 +32,11 @@ RELOPS = {"<": ast.Lt, "<=": ast.LtE, ">": ast.Gt, ">=": ast.GtE,
 CHECKERS = {t: names.helper(h) for t, h in (("real", "num"), ("string", "str"),
                                              ("event", "event"), ("track", "track"),
                                              ("vector", "vec"))}
+#: One instance of each operator node for every use (compile() reads only
+#: their type, as with the shared Load context of pyast)
+_OPERATOR = {op: cls() for op, cls in ARITH.items()}
+_COMPARISON = {op: cls() for op, cls in RELOPS.items()}
+_NEG = ast.USub()
 VAR = names.VAR          # (names.var(), inlined: the generator's hottest path)
 _NUM = names.helper("num")
 _FMOD = names.helper("fmod")
@@ -82,7 +90,20 @@ class ExprGen:
 
     def _coerce(self, e, want, scope, what):
         """Value of ``e`` for a slot of type ``want``; static check, else runtime check."""
+        if want == "real" and self.depth < MAX_DEPTH:
+            cls = e.__class__
+            if cls is N.Num:                   # (what _numeric's fast path gives)
+                return at(ast.Constant(e.value), e)
+            if cls is N.Var:
+                name = e.name
+                t = scope.locals.get(name)
+                if t is None:
+                    t = self.check.visible.get(name)
+                if t == "real":
+                    return at(ast.Name(VAR + name, LOAD), e)
         value, t = self._value(e, scope)
+        if t == want and t.__class__ is str:        # the common case
+            return value
         want_v = value_type(want)
         if is_array(want_v) or is_array(t):
             if is_array(want_v) and want_v.accepts(t):
@@ -111,7 +132,7 @@ class ExprGen:
             return self.vector_neg(e, scope), "vector"
         if e.op == "-":
             operand = self._numeric(e.operand, scope, "-")
-            return at(ast.UnaryOp(op=ast.USub(), operand=operand), e), "real"
+            return at(ast.UnaryOp(_NEG, operand), e), "real"
         return bool_to_real(at(ast.UnaryOp(op=ast.Not(), operand=self._test(
             e.operand, scope, "!")), e), e), "real"
 
@@ -180,8 +201,9 @@ class ExprGen:
         raise self.error(e, f"'{op}' needs numbers, not {TYPE_WORDS[t]}")
 
     def _arith(self, op, left, right, n):
-        if op in ARITH:
-            return at(ast.BinOp(left, ARITH[op](), right), n)
+        node = _OPERATOR.get(op)
+        if node is not None:
+            return at(ast.BinOp(left, node, right), n)
         return call(_FMOD if op == "%" else _POW, [left, right], n)
 
     def _chain(self, e, ops, first, operand, combine):
@@ -216,6 +238,10 @@ class ExprGen:
 
     def expr_binop(self, e, scope):
         op = e.op
+        if op in ARITH_OPS and self.depth < FAST_DEPTH:
+            py = self._real_arith(e, scope, FAST_HEIGHT)
+            if py is not None:
+                return py, "real"
         if op in ARITH and self.check.vector_involved(e, scope):
             return self.vector_binop(e, scope)
         if op in LEFT_ARITH:
@@ -234,6 +260,36 @@ class ExprGen:
             return bool_to_real(self._btest(e, scope), e), "real"
         return bool_to_real(self._compare(e, scope), e), "real"
 
+    def _real_arith(self, e, scope, height):
+        """The Python expression of ``e`` when it is only numbers, real
+        variables, + - * / % ^ and negation, at most ``height`` levels high; else None.
+
+        It is what the general path (``expr_binop``, ``_chain``, ``_numeric``)
+        makes of such a tree, without its type questions: no operand is a
+        vector, no chain is long enough to be split, and (FAST_DEPTH) no
+        nesting can reach MAX_DEPTH."""
+        cls = e.__class__
+        if cls is N.Num:
+            return at(ast.Constant(e.value), e)
+        if cls is N.Var:
+            name = e.name
+            t = scope.locals.get(name)
+            if t is None:
+                t = self.check.visible.get(name)
+            return at(ast.Name(VAR + name, LOAD), e) if t == "real" else None
+        if cls is N.UnOp and e.op == "-" and height:
+            operand = self._real_arith(e.operand, scope, height - 1)
+            return None if operand is None else at(ast.UnaryOp(_NEG, operand), e)
+        if cls is not N.BinOp or not height or e.op not in ARITH_OPS:
+            return None
+        left = self._real_arith(e.left, scope, height - 1)
+        if left is None:
+            return None
+        right = self._real_arith(e.right, scope, height - 1)
+        if right is None:
+            return None
+        return self._arith(e.op, left, right, e)
+
     # ------------------------------------------------------------ conditions
     def _compare(self, e, scope):
         op = e.op
@@ -251,8 +307,8 @@ class ExprGen:
         else:
             left = self._numeric(e.left, scope, op)
             right = self._numeric(e.right, scope, op)
-            cmp = RELOPS[op]()
-        return at(ast.Compare(left=left, ops=[cmp], comparators=[right]), e)
+            cmp = _COMPARISON[op]
+        return at(ast.Compare(left, [cmp], [right]), e)
 
     def _test(self, e, scope, op="condition"):
         """A Python expression whose truth is the Script condition ``e``."""

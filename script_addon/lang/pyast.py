@@ -79,12 +79,11 @@ def bool_to_real(test, n):
 
 def function(fname, params, body, n=None):
     """``def fname(params): body`` (no defaults, no decorators), at ``n``."""
-    args = [ast.arg(arg=p) for p in params]
-    fn = ast.FunctionDef(
-        name=fname,
-        args=ast.arguments(posonlyargs=[], args=args, vararg=None, kwonlyargs=[],
-                           kw_defaults=[], kwarg=None, defaults=[]),
-        body=body, decorator_list=[], returns=None)
+    args = [ast.arg(p) for p in params]
+    # (positional: posonlyargs, args, vararg, kwonlyargs, kw_defaults, kwarg,
+    # defaults; then name, args, body, decorator_list, returns)
+    fn = ast.FunctionDef(fname, ast.arguments([], args, None, [], [], None, []),
+                         body, [], None)
     if n is not None:
         for a in args:
             at(a, n)
