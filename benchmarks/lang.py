@@ -23,7 +23,9 @@ runaway guard on) and in hand-written Python, and their ratio:
     target: the memory budget's cost, compared before and after a change)
 and the parse + compile rate of a generated 10,000-line program (target at
 least 20,000 lines per second of this process's CPU time; the wall time is
-printed too) and the memory compiling it costs, the peak
+printed too), the CPU time of its stages (lexing, parsing, checking +
+generating, CPython's compile(): no target, the last is a floor) and the
+memory compiling it costs, the peak
 over its syntax tree per statement, measured with tracemalloc (target at most
 1 KB per statement; the syntax tree's own bytes per statement are printed too).
 """
@@ -365,6 +367,10 @@ def main():
     flag = "ok" if rate >= 20000 else "OVER"
     print(f"parse + compile of {nlines} lines: {cpu * 1e3:.0f} ms CPU ({t * 1e3:.0f} ms wall), "
           f"{rate:,.0f} lines/s of CPU time (target >= 20,000 lines/s)  {flag}")
+    lex, parsing, generating, cpython = compile_stages(src)
+    print(f"  its stages, CPU: lexing {lex * 1e3:.0f} ms, parsing {parsing * 1e3:.0f} ms more, "
+          f"checking + generating {generating * 1e3:.0f} ms, CPython's compile() "
+          f"{cpython * 1e3:.0f} ms ({cpython / cpu:.0%} of the whole: the floor)")
     tree, peak, statements = compile_memory(src)
     flag = "ok" if peak / statements <= 1024 else "OVER"
     print(f"compile memory: {peak / statements:.0f} bytes/stmt peak over the syntax tree "
@@ -378,6 +384,49 @@ def best_cpu(fn, repeat):
     also counts the other processes' turns."""
     import time
     return _best(fn, repeat, clock=time.process_time)
+
+
+def compile_stages(src):
+    """The CPU time of parse + compile's stages (best of 3 each): lexing,
+    the rest of parsing, checking + generating Python AST, and CPython's own
+    compile() of the batches (timed through the compiler module's name)."""
+    import gc
+    import time
+    from script_addon.lang import compiler, lexer
+    from script_addon.lang.parser import _tables, parse
+    tables = _tables()
+    lines = src.split("\n")
+
+    def lex():
+        for _ in lexer.lines(src, tables.keywords, tables.ops, None):
+            pass
+
+    spent = []
+
+    def timed(*args, **kw):
+        t0 = time.process_time()
+        try:
+            return compile(*args, **kw)
+        finally:
+            spent[-1] += time.process_time() - t0
+
+    def compile_only(items=parse(src, "gen.s")):
+        spent.append(0.0)
+        Runtime(out=lambda s: None).compiler.compile_unit(items, "gen.s", lines)
+
+    collect = gc.isenabled()
+    gc.disable()                       # (as Runtime.compile runs them)
+    compiler.compile = timed           # (a module global before the built-in)
+    try:
+        t_lex = best_cpu(lex, 3)
+        t_parse = best_cpu(lambda: parse(src, "gen.s"), 3)
+        t_comp = best_cpu(compile_only, 3)
+    finally:
+        del compiler.compile
+        if collect:
+            gc.enable()
+    t_cpython = min(spent)
+    return t_lex, t_parse - t_lex, t_comp - t_cpython, t_cpython
 
 
 def compile_memory(src):

@@ -306,10 +306,12 @@ class _Tables:
                  for rule in inner.callbacks}
         # plain-str keys and precomputed reductions: the driver's hot loop
         # then does no lark object comparisons
-        self.states = {
+        states = {
             state: {str(tok): (True, arg) if action is _SHIFT else (False, rules[arg])
                     for tok, (action, arg) in actions.items()}
             for state, actions in table.states.items()}
+        # a list indexed by the state (lark numbers them 0, 1, 2 ...)
+        self.states = [states[i] for i in range(len(states))]
         self.start = table.start_states["start"]
         self.end = table.end_states["start"]
         self.terminal_names = {t.name for t in lk.terminals}
@@ -336,17 +338,19 @@ def _drive(tokens, tables, err, lark_names):
     end_state = tables.end
     push_state = state_stack.append
     push_value = value_stack.append
+    top = state_stack[-1]
     for line in tokens:            # (the lexer's lists of tokens)
         for tok in line:
             ttype = tok[0]
             while True:
                 try:
-                    shift, arg = states[state_stack[-1]][ttype]
+                    shift, arg = states[top][ttype]
                 except KeyError:
-                    _syntax_error(tok, states[state_stack[-1]], err, lark_names)
+                    _syntax_error(tok, states[top], err, lark_names)
                 if shift:
                     push_state(arg)
                     push_value(tok)
+                    top = arg
                     break
                 size, origin, callback = arg
                 # the goto after the reduction, and the pass-through reductions
