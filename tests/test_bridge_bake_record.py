@@ -151,3 +151,17 @@ def test_one_segment_over_the_whole_range_is_taken_as_it_is():
     assert series.changes.tolist() == [True] + [False] * 11
     assert series.hidden.tolist() == [i % 3 == 0 for i in range(N)]
     assert series.present.all()
+
+
+@pytest.mark.parametrize("frames", [1, 2, 3, R.BLOCK + 1])
+def test_an_empty_world_records_nothing(frames):
+    w = World(find)
+    rec = R.Recorder(w, frames)
+    for i in range(frames):
+        if i == frames - 1 and frames > 2:   # and an object that comes at the last frame
+            w.ldobj("ball")
+        rec.frame(i)
+    samples = rec.samples()
+    assert set(samples) == ({"ball", "ball_body"} if frames > 2 else set())
+    for s in samples.values():
+        assert [c[0].tolist() for c in s.chunks] == [[frames - 1]]

@@ -88,7 +88,7 @@ def _attribute(out, rows, pack_into):
     m, k = out.shape[0], out.shape[1]
     first = rows[0]
     if rows.count(first) == m:                  # every node held its value (==)
-        out[:] = np.array(first, dtype=np.float64)
+        out[:] = np.array(first, dtype=np.float64).reshape(k, 3)   # (k may be 0)
         for j, value in enumerate(first):
             if 0.0 in value and not all([row[j] is value for row in rows]):
                 _column(out[:, j], [row[j] for row in rows], m)
