@@ -46,7 +46,7 @@ class Instance:
     """One event: an instance of a script in the event tree."""
 
     __slots__ = ("script", "act", "m", "children", "parent", "dead", "serial",
-                 "rate", "eff", "inbox", "msg")
+                 "rate", "eff", "inbox", "msg", "stale")
 
     def __init__(self, script, memory, parent=None):
         self.script = script
@@ -60,6 +60,7 @@ class Instance:
         self.eff = 1.0 if parent is None else parent.eff
         self.inbox = None           # messages waiting (a list once one is sent)
         self.msg = None             # the current message (clock.Message)
+        self.stale = False          # a child stopped since the children were pruned
 
     @property
     def t(self):
@@ -70,7 +71,10 @@ class Instance:
         return [(n, v) for n, v in zip(self.script.layout.names, self.m) if n is not None]
 
     def kill(self):
-        """Stop this instance and all its descendants."""
+        """Stop this instance and all its descendants (its parent then drops
+        it from its children at its next activation)."""
+        if self.parent is not None:
+            self.parent.stale = True
         stack = [self]
         freed = 0
         while stack:
@@ -118,7 +122,7 @@ class Instance:
             memo[id(inst)] = new
             new.script, new.act = inst.script, inst.act
             new.dead, new.serial = inst.dead, inst.serial
-            new.rate, new.eff = inst.rate, inst.eff
+            new.rate, new.eff, new.stale = inst.rate, inst.eff, inst.stale
             todo.append((inst, new))
             stack.extend(inst.children)
         for inst, new in todo:
@@ -145,61 +149,45 @@ def _children(inst, depth=0):
     """The children of ``inst``, in order; the hot loop of a big tree.
 
     A list iterator sees what is appended while it runs, so the children
-    started in this cycle run in it too. ``inst`` can only be stopped while
-    child ``c`` runs if ``c`` is stopped with it (stopping an event stops its
-    descendants), so ``inst.dead`` is looked at only when ``c`` is dead."""
+    started in this cycle run in it too. Stopping an event stops its whole
+    subtree, so once ``inst`` or a child is stopped, every instance under it
+    is stopped too and is skipped: a live child costs one look at ``dead``
+    and one at ``children`` around its activation, nothing more. The stopped
+    children are dropped once at the end (``stale``: :meth:`Instance.kill`
+    marks the parent of what it stops)."""
     ch = inst.children
-    dead = 0
     for c in ch:
         if not c.dead:
             c.act(c)
-            if c.children and not c.dead:
+            if c.children:
                 if depth < DEEP:
                     _children(c, depth + 1)
                 else:
                     _children_deep(c)
-            if not c.dead:
-                continue
-            if inst.dead:
-                return
-        dead += 1
-    if dead:
+    if inst.stale:
+        inst.stale = False
         inst.children = [c for c in ch if not c.dead]
 
 
 def _children_deep(top):
     """:func:`_children` with an explicit stack: trees of any depth. A frame is
-    ``[instance, its children list, index, dead count]``."""
-    stack = [[top, top.children, 0, 0]]
+    ``[instance, its children list, index]``."""
+    stack = [[top, top.children, 0]]
     while stack:
         fr = stack[-1]
-        inst, ch = fr[0], fr[1]
-        if fr[2] >= len(ch):
+        inst, ch, i = fr
+        if i >= len(ch):
             stack.pop()
-            if fr[3]:
+            if inst.stale:
+                inst.stale = False
                 inst.children = [c for c in ch if not c.dead]
-            _child_done(stack)
             continue
-        c = ch[fr[2]]
+        fr[2] = i + 1
+        c = ch[i]
         if not c.dead:
             c.act(c)
-            if c.children and not c.dead:
-                stack.append([c, c.children, 0, 0])
-                continue
-        _child_done(stack)
-
-
-def _child_done(stack):
-    """The child at the top frame's index has run: count it, go on or return."""
-    while stack:
-        fr = stack[-1]
-        if fr[1][fr[2]].dead:
-            fr[3] += 1
-        if fr[0].dead:           # the parent was stopped: it returns at once
-            stack.pop()
-            continue
-        fr[2] += 1
-        return
+            if c.children:
+                stack.append([c, c.children, 0])
 
 
 def held_bytes(root, memory=None):
