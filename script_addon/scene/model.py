@@ -407,6 +407,28 @@ class World:
         as the built-in itself (a Blender session does: its hot path)."""
         i = self._names.get(name)
         node = self._nodes[i] if i is not None else self.lookup(name)
+        spec = _TRANSFORM.get(param)
+        if spec is not None and node.bounds is None and self.touched is None \
+                and len(values) == spec[2]:
+            # the hot path of set_node, inline (a Blender session calls this
+            # method for every setobj): finite floats (x - x is 0.0 for every
+            # finite float, NaN for infinities and NaN) of an unbounded node
+            attr, index, count = spec
+            if count == 3:
+                x, y, z = values
+                if (x.__class__ is float and y.__class__ is float and z.__class__ is float
+                        and (x - x) + (y - y) + (z - z) == 0.0):
+                    setattr(node, attr, values)
+                    self.dirty.add(node.id)
+                    return 0.0
+            else:
+                v = values[0]
+                if v.__class__ is float and v - v == 0.0:
+                    a, b, c = getattr(node, attr)
+                    setattr(node, attr, (v, b, c) if index == 0 else (a, v, c) if index == 1
+                            else (a, b, v))
+                    self.dirty.add(node.id)
+                    return 0.0
         self.set_node(node, param, values)
         touched = self.touched
         if touched is not None:
