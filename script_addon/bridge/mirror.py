@@ -33,6 +33,7 @@ import bpy
 from mathutils import Matrix, Quaternion
 
 from ..scene.model import JOINT, World
+from .batch_writes import WriteBatch
 from .constraints import apply_node
 from .meshdata import (MATERIAL, PROP_ADOPTED, PROP_BAKED, PROP_NAME, PROP_NODE,  # noqa: F401
                        PROP_PROGRAM, PROP_SHAPE, _alive, _remove_orphan_meshes, shape_mesh)
@@ -194,6 +195,7 @@ class Mirror:
         self._coll = None
         self._claim = {}             # Script name -> existing object to reuse
         self._hidden = {}            # Script name -> user object hidden by delobj
+        self._batch = WriteBatch()   # the writes of one sync, batched by property
         self.begin()
 
     @property
@@ -423,6 +425,7 @@ class Mirror:
         applied = self._applied
         vis_changed = []
         lost = []
+        put = self._batch.put
         for nid in dirty:
             node = nodes.get(nid)
             obj = objects.get(nid)
@@ -432,16 +435,30 @@ class Mirror:
             if last is None:
                 last = applied[nid] = [None, None, None, None, None]
             try:
-                # only what changed goes through RNA: property writes are the cost
-                if node.loc != last[0]:
-                    obj.location = node.loc
-                    last[0] = node.loc
-                if node.rot != last[1]:
-                    obj.rotation_euler = node.rot
-                    last[1] = node.rot
-                if node.scale != last[2]:
-                    obj.scale = node.scale
-                    last[2] = node.scale
+                # only what changed is written, the first of it through RNA
+                # (which tags the object), the rest queued for one foreach_set
+                # per property (bridge/batch_writes.py)
+                tagged = False
+                v = node.loc
+                if v != last[0]:
+                    obj.location = v
+                    last[0] = v
+                    tagged = True
+                v = node.rot
+                if v != last[1]:
+                    if tagged:
+                        put("rotation_euler", obj, v, node)
+                    else:
+                        obj.rotation_euler = v
+                        tagged = True
+                    last[1] = v
+                v = node.scale
+                if v != last[2]:
+                    if tagged:
+                        put("scale", obj, v, node)
+                    else:
+                        obj.scale = v
+                    last[2] = v
                 if node.visible != last[3]:
                     last[3] = node.visible
                     vis_changed.append(node)
@@ -452,6 +469,8 @@ class Mirror:
                     last[4] = c
             except ReferenceError:      # the user deleted the object
                 lost.append(node)
+        if self._batch.queued:
+            lost.extend(self._batch.flush())
         for node in vis_changed:
             for sub in node.walk():
                 o = objects.get(sub.id)
