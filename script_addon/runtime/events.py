@@ -23,6 +23,8 @@ import itertools
 from ..memory import INSTANCE_BYTES, dict_bytes
 
 _serial = itertools.count(1)
+#: the values a memory slot holds that a copy shares (nothing to copy in them)
+_PLAIN = frozenset((float, str, bool, int, type(None)))
 
 
 class ScriptDef:
@@ -129,7 +131,13 @@ class Instance:
             new.parent = None if inst.parent is None else memo[id(inst.parent)]
             new.children = [memo[id(c)] for c in inst.children]
         for inst, new in todo:
-            new.m = copy.deepcopy(inst.m, memo)
+            m = inst.m
+            for v in m:
+                if v.__class__ not in _PLAIN:
+                    new.m = copy.deepcopy(m, memo)
+                    break
+            else:                    # numbers, strings, on flags: a plain copy
+                new.m = m[:]
             new.inbox = copy.deepcopy(inst.inbox, memo) if inst.inbox else None
             new.msg = copy.deepcopy(inst.msg, memo) if inst.msg is not None else None
         return memo[id(self)]
