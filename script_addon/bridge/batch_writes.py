@@ -41,32 +41,25 @@ MIN_SHARE = 16
 
 
 class WriteBatch:
-    """The queued property writes of one sync, and where the objects stand
-    in ``bpy.data.objects`` (kept from one flush to the next)."""
+    """Where the objects stand in ``bpy.data.objects`` (kept from one flush
+    to the next), and the writes of one sync at a time."""
 
     def __init__(self):
         self._uids = None            # session_uid of every object, at the last flush
         self._index = {}             # session_uid -> index in bpy.data.objects
-        self._slots = {}             # object -> index, for the objects queued before
-        self.queued = {}             # property -> [(object, values, owner)]
+        self._slots = {}             # object -> index, for the objects written before
         self.batched = 0             # writes done by foreach_set so far (tests, benchmarks)
 
-    def put(self, prop, obj, values, owner):
-        """Queue ``obj.<prop> = values`` (3 floats) for :meth:`flush`;
-        ``owner`` is what :meth:`flush` returns if ``obj`` is gone."""
-        q = self.queued.get(prop)
-        if q is None:
-            q = self.queued[prop] = []
-        q.append((obj, values, owner))
-
-    def flush(self):
-        """Write what is queued; returns the owners of the objects that are
-        gone (ReferenceError)."""
-        queued, self.queued = self.queued, {}
+    def flush(self, queued):
+        """Write ``queued``, a dict property -> ``[(object, values, owner)]``
+        (``obj.<prop> = values``, 3 floats each); returns the owners of the
+        objects that are gone (ReferenceError)."""
         objects = bpy.data.objects
         n = len(objects)
         lost = []
         for prop, items in queued.items():
+            if not items:
+                continue
             if HAS_UID and len(items) * MIN_SHARE >= n:
                 items = self._write_all(objects, n, prop, items)
             for obj, values, owner in items:

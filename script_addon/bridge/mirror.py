@@ -425,7 +425,7 @@ class Mirror:
         applied = self._applied
         vis_changed = []
         lost = []
-        put = self._batch.put
+        rots, scales = [], []        # (object, values, node): for one foreach_set each
         for nid in dirty:
             node = nodes.get(nid)
             obj = objects.get(nid)
@@ -436,7 +436,7 @@ class Mirror:
                 last = applied[nid] = [None, None, None, None, None]
             try:
                 # only what changed is written, the first of it through RNA
-                # (which tags the object), the rest queued for one foreach_set
+                # (which tags the object), the rest batched: one foreach_set
                 # per property (bridge/batch_writes.py)
                 tagged = False
                 v = node.loc
@@ -447,7 +447,7 @@ class Mirror:
                 v = node.rot
                 if v != last[1]:
                     if tagged:
-                        put("rotation_euler", obj, v, node)
+                        rots.append((obj, v, node))
                     else:
                         obj.rotation_euler = v
                         tagged = True
@@ -455,7 +455,7 @@ class Mirror:
                 v = node.scale
                 if v != last[2]:
                     if tagged:
-                        put("scale", obj, v, node)
+                        scales.append((obj, v, node))
                     else:
                         obj.scale = v
                     last[2] = v
@@ -469,8 +469,8 @@ class Mirror:
                     last[4] = c
             except ReferenceError:      # the user deleted the object
                 lost.append(node)
-        if self._batch.queued:
-            lost.extend(self._batch.flush())
+        if rots or scales:
+            lost.extend(self._batch.flush({"rotation_euler": rots, "scale": scales}))
         for node in vis_changed:
             for sub in node.walk():
                 o = objects.get(sub.id)
