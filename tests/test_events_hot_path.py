@@ -172,3 +172,40 @@ def test_stopped_children_are_pruned_from_the_tree():
         seen.append(len(root.children))
     assert seen == [5, 4, 3, 2, 1, 0, 0]
     assert all(not c.dead for c in root.children)
+
+
+def test_stops_free_what_the_instances_held_and_prune_once():
+    """A leaf stopping itself, a subtree stopped from outside, an instance
+    with messages waiting, and a stop of an already stopped event: the memory
+    budget gets back exactly what they held, and each parent prunes its
+    stopped children in the cycle they stopped (``stale``), no later."""
+    rt, out = stepped('''
+        event sub, mail;
+        script leaf(real k) { if (t == k) stop; }
+        script mid() { if (t == 0) { start leaf(9); start leaf(9); } }
+        script box() { }
+        script boss() real i; {
+            if (t == 0) {
+                for (i = 1; i <= 3; i++) start leaf(i);
+                sub = start mid();
+                mail = start box();
+                send(mail, "a", 1, 2, 3); send(mail, "b", 4);
+            }
+            if (t == 2) { stop sub; stop sub; }
+            if (t == 4) stop mail;
+        }
+        play boss();
+    ''')
+    memory = rt.memory
+    root = rt.roots[0]
+    counts, held = [], []
+    for _ in range(6):
+        timeline.cycle(rt.tops, events.activate)
+        counts.append(len(root.children))
+        held.append(memory.events)
+        assert memory.events == events.held_bytes(root)    # nothing lost, nothing twice
+        assert not root.stale and all(not c.dead for c in root.children)
+    # cycle 0: 3 leaves + mid + box; leaves stop at t = 1, 2, 3, mid at t = 2, box at 4
+    assert counts == [5, 4, 2, 1, 0, 0]
+    assert held[0] > held[1] > held[2] > held[3] > held[4] == held[5]
+    assert rt.G["v_sub"].dead and all(c.dead for c in rt.G["v_sub"].children)

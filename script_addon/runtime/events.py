@@ -77,6 +77,12 @@ class Instance:
         it from its children at its next activation)."""
         if self.parent is not None:
             self.parent.stale = True
+        if not self.children and not self.inbox and not self.dead:
+            self.dead = True          # a leaf without messages: the common stop
+            memory = self.script.memory
+            if memory is not None:
+                memory.stopped(self.script.size)
+            return
         stack = [self]
         freed = 0
         while stack:
