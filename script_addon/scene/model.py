@@ -46,6 +46,9 @@ PARAMS = {
 PARAM_NAMES = " ".join(PARAMS)
 #: the transform parameters, which setobj sets on a fast path
 _TRANSFORM = {k: v for k, v in PARAMS.items() if v[0] in ("loc", "rot", "scale")}
+#: the same, by count: a vector parameter -> attribute; a component -> (attribute, index)
+_TRIPLE = {k: v[0] for k, v in _TRANSFORM.items() if v[2] == 3}
+_SINGLE = {k: v[:2] for k, v in _TRANSFORM.items() if v[2] == 1}
 EVENT_LIMIT = 10000  # beyond this many undrained events, keep one "reset"
 
 
@@ -406,29 +409,35 @@ class World:
         Returns 0.0, the built-in's value, so that a host may bind this method
         as the built-in itself (a Blender session does: its hot path)."""
         i = self._names.get(name)
-        node = self._nodes[i] if i is not None else self.lookup(name)
-        spec = _TRANSFORM.get(param)
-        if spec is not None and node.bounds is None and self.touched is None \
-                and len(values) == spec[2]:
+        if i is not None:
+            node = self._nodes[i]
+        else:
+            node = self.lookup(name)
+            i = node.id
+        if node.bounds is None and self.touched is None:
             # the hot path of set_node, inline (a Blender session calls this
             # method for every setobj): finite floats (x - x is 0.0 for every
             # finite float, NaN for infinities and NaN) of an unbounded node
-            attr, index, count = spec
-            if count == 3:
-                x, y, z = values
-                if (x.__class__ is float and y.__class__ is float and z.__class__ is float
-                        and (x - x) + (y - y) + (z - z) == 0.0):
-                    setattr(node, attr, values)
-                    self.dirty.add(node.id)
-                    return 0.0
+            attr = _TRIPLE.get(param)
+            if attr is not None:
+                if len(values) == 3:
+                    x, y, z = values
+                    if (x.__class__ is float and y.__class__ is float and z.__class__ is float
+                            and (x - x) + (y - y) + (z - z) == 0.0):
+                        setattr(node, attr, values)
+                        self.dirty.add(i)
+                        return 0.0
             else:
-                v = values[0]
-                if v.__class__ is float and v - v == 0.0:
-                    a, b, c = getattr(node, attr)
-                    setattr(node, attr, (v, b, c) if index == 0 else (a, v, c) if index == 1
-                            else (a, b, v))
-                    self.dirty.add(node.id)
-                    return 0.0
+                spec = _SINGLE.get(param)
+                if spec is not None and len(values) == 1:
+                    v = values[0]
+                    if v.__class__ is float and v - v == 0.0:
+                        attr, index = spec
+                        a, b, c = getattr(node, attr)
+                        setattr(node, attr, (v, b, c) if index == 0 else (a, v, c) if index == 1
+                                else (a, b, v))
+                        self.dirty.add(i)
+                        return 0.0
         self.set_node(node, param, values)
         touched = self.touched
         if touched is not None:
