@@ -8,7 +8,10 @@
     two sides alternating. Target: at most 1.15x the handler's time.
     The instances are started by one root script in its first cycle (a
     top-level ``play`` waits for its tree to stop: 1,000 plays in a row would
-    drive one object at a time).
+    drive one object at a time). Then one more play of each side, counted
+    apart, prints where a frame's time goes: the scripts' cycles, the
+    Mirror's writes (and how many properties it batched into foreach_set),
+    the handler's body, and the rest (Blender's).
 (b) Baking 200 objects x 500 frames with ``bridge.bake`` against a naive
     loop (``frame_set`` then ``keyframe_insert`` of location and rotation for
     every object at every frame). The scripts' own run (the 500 cycles, which
@@ -131,8 +134,48 @@ def bench_play():
         finally:
             bpy.app.handlers.frame_change_pre.remove(handler)
             S.SESSIONS[sess.key] = sess
+    parts = play_parts(scene, sess, handler)
     sess.detach()
-    return (first, min(script)), (None, min(python))
+    return (first, min(script)), (None, min(python)), parts
+
+
+def play_parts(scene, sess, handler):
+    """Where a frame's CPU time goes (one more play of each side, counted
+    apart from the timed ones): the scripts' cycles, the Mirror's writes
+    (mirror.sync) and the properties it batched into foreach_set, against
+    the handler's own body; the rest of a frame is Blender's (its evaluation
+    and the frame change)."""
+    clock = time.process_time
+    spent = {"cycles": 0.0, "writes": 0.0, "handler": 0.0}
+
+    def timed(key, fn):
+        def wrapper(*args, **kw):
+            t0 = clock()
+            try:
+                return fn(*args, **kw)
+            finally:
+                spent[key] += clock() - t0
+        return wrapper
+
+    sess._cycles = timed("cycles", sess._cycles)
+    sess.mirror.sync = timed("writes", sess.mirror.sync)
+    batched = sess.mirror._batch.batched
+    try:
+        total = play(scene, PLAY_FRAMES)
+    finally:
+        del sess._cycles, sess.mirror.sync          # the methods again
+    batched = (sess.mirror._batch.batched - batched) / (PLAY_FRAMES + 1)
+    del S.SESSIONS[sess.key]
+    body = timed("handler", handler)
+    bpy.app.handlers.frame_change_pre.append(body)
+    try:
+        h_total = play(scene, PLAY_FRAMES)
+    finally:
+        bpy.app.handlers.frame_change_pre.remove(body)
+        S.SESSIONS[sess.key] = sess
+    n = PLAY_FRAMES + 1                                # play() sets frame 1 first
+    return {"total": total, "cycles": spent["cycles"] / n, "writes": spent["writes"] / n,
+            "batched": batched, "h_total": h_total, "handler": spent["handler"] / n}
 
 
 # --------------------------------------------------------------------- (b)
@@ -194,13 +237,19 @@ def bench_seek():
 def main():
     bridge.register()
     try:
-        (first, script), (_, python) = bench_play()
+        (first, script), (_, python), parts = bench_play()
         print(f"(a) play, {PLAY_OBJECTS} objects, each driven by its own script instance:")
         print(f"    Script session      {script * 1e3:8.2f} CPU ms/frame   (first play, "
               f"taking checkpoints: {first * 1e3:.2f})")
         print(f"    Python handler      {python * 1e3:8.2f} CPU ms/frame")
         print(f"    ratio               {script / python:8.2f}x   (target <= 1.15x; first "
               f"play {first / python:.2f}x)")
+        p = parts
+        print(f"    where it goes, ms/frame (one counted play of each): scripts' cycles "
+              f"{p['cycles'] * 1e3:.2f}, the Mirror's writes {p['writes'] * 1e3:.2f} "
+              f"({p['batched']:.0f} properties by foreach_set), the rest "
+              f"{(p['total'] - p['cycles'] - p['writes']) * 1e3:.2f}; the handler's body "
+              f"{p['handler'] * 1e3:.2f}, the rest {(p['h_total'] - p['handler']) * 1e3:.2f}")
 
         ours, naive, t_set, keyed, curves, tm = bench_bake()
         scripts = tm["scripts"]
