@@ -107,3 +107,23 @@ def test_a_few_objects_in_a_big_file_are_written_through_rna(addon):
     assert sess.mirror._batch.batched == 0
     cube = sess.mirror.objects[sess.world.lookup("cube").id]
     assert tuple(cube.rotation_euler) == pytest.approx((1.0, 0.5, 0.0))
+
+
+def test_after_undo_the_batched_writes_find_the_objects_again(addon):
+    from script_addon.bridge import handlers
+
+    scene = bpy.context.scene
+    sess = run_program(PROGRAM.replace('        start drive("Mine", 7);\n', ''))
+    scene.frame_set(5)
+    check(sess)
+    before = sess.mirror._batch.batched
+    # what an undo can do: data-blocks replaced, changes of ours reverted
+    bpy.data.objects.remove(bpy.data.objects["c7"])
+    bpy.data.objects["c8"].rotation_euler = (0.0, 0.0, 0.0)
+    handlers.on_undo()
+    check(sess)
+    for frame in (6, 2, 7):
+        scene.frame_set(frame)
+        check(sess)
+    assert sess.mirror._batch.batched > 0 and sess.error is None
+    assert before > 0

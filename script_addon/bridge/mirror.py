@@ -195,7 +195,7 @@ class Mirror:
         self._coll = None
         self._claim = {}             # Script name -> existing object to reuse
         self._hidden = {}            # Script name -> user object hidden by delobj
-        self._batch = WriteBatch()   # the writes of one sync, batched by property
+        self._batch = WriteBatch()   # batched writes (bridge/batch_writes.py); begin() renews it
         self.begin()
 
     @property
@@ -230,6 +230,9 @@ class Mirror:
         user objects and take baked objects back from their bake."""
         self.objects.clear()
         self._applied.clear()
+        # where the objects stand in bpy.data.objects: found again (after an
+        # undo an object may live where another one lived)
+        self._batch = WriteBatch()
         self._claim = {}
         self._hidden = {}
         for obj in list(bpy.data.objects):
