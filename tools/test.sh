@@ -47,7 +47,7 @@ if [ "${SCRIPT_SKIP_LTS:-0}" != "1" ]; then
     ensure_venv "$LTS" requirements-lts.txt
     echo "== Action API tests under bpy 4.2 LTS" >&2
     run "$LTS/bin/python" -m pytest -q -p no:cacheprovider \
-        tests/test_bridge_bake.py tests/test_bridge_bake_skip.py tests/test_bridge_timeline.py tests/test_bridge_objects.py \
+        tests/test_bridge_bake.py tests/test_bridge_bake_skip.py tests/test_bridge_timeline.py tests/test_bridge_objects.py tests/test_mirror_batch.py \
         tests/test_fcurve_tracks.py tests/test_fcurve_property.py tests/test_fcurve_edits.py \
         tests/test_graph_operators.py tests/test_graph_io.py
 fi
