@@ -127,3 +127,21 @@ def test_after_undo_the_batched_writes_find_the_objects_again(addon):
         check(sess)
     assert sess.mirror._batch.batched > 0 and sess.error is None
     assert before > 0
+
+
+def test_a_batch_blender_refuses_is_written_through_rna(addon, capsys):
+    from script_addon.bridge.batch_writes import WriteBatch
+
+    scene = bpy.context.scene
+    objs = [bpy.data.objects.new(f"o{i}", None) for i in range(20)]
+    for o in objs:
+        scene.collection.objects.link(o)
+    batch = WriteBatch()
+    # a bool property: foreach_get into the float buffer of a batch fails
+    lost = batch.flush({"lock_location": [(o, (True, False, True), o.name) for o in objs]})
+    assert lost == [] and batch.off and batch.batched == 0
+    assert all(tuple(o.lock_location) == (True, False, True) for o in objs)
+    assert "writing lock_location through RNA" in capsys.readouterr().out
+    batch.flush({"rotation_euler": [(o, (0.5, 0.25, 1.0), o.name) for o in objs]})
+    assert batch.batched == 0                       # stays off
+    assert all(tuple(o.rotation_euler) == (0.5, 0.25, 1.0) for o in objs)

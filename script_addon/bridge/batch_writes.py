@@ -21,7 +21,9 @@ objects) than the writes it saves.
 Where an object stands in ``bpy.data.objects`` is found by its
 ``session_uid``; the ``session_uid`` of every object is read (one
 ``foreach_get``) at every flush, so objects added, removed or renamed (the
-order is by name) since the last flush are seen.
+order is by name) since the last flush are seen. Should a ``foreach_*`` call
+fail (another Blender), the batch says so once and writes through RNA from
+then on: never an error into the frame change.
 """
 
 from __future__ import annotations
@@ -49,6 +51,7 @@ class WriteBatch:
         self._index = {}             # session_uid -> index in bpy.data.objects
         self._slots = {}             # object -> index, for the objects written before
         self.batched = 0             # writes done by foreach_set so far (tests, benchmarks)
+        self.off = not HAS_UID       # every write through RNA (also after a failed batch)
 
     def flush(self, queued):
         """Write ``queued``, a dict property -> ``[(object, values, owner)]``
@@ -60,8 +63,13 @@ class WriteBatch:
         for prop, items in queued.items():
             if not items:
                 continue
-            if HAS_UID and len(items) * MIN_SHARE >= n:
-                items = self._write_all(objects, n, prop, items)
+            if not self.off and len(items) * MIN_SHARE >= n:
+                try:
+                    items = self._write_all(objects, n, prop, items)
+                except (TypeError, ValueError, RuntimeError, AttributeError) as e:
+                    # a Blender whose foreach_* refuses this: RNA writes from now on
+                    self.off = True
+                    print(f"Script: writing {prop} through RNA ({type(e).__name__}: {e})")
             for obj, values, owner in items:
                 try:
                     setattr(obj, prop, values)
