@@ -2,8 +2,9 @@
 
 Run from the repository root:  python benchmarks/lang.py
 
-Prints, measured in this run, the time of each workload in Script (compiled,
-runaway guard on) and in hand-written Python, and their ratio:
+Prints, measured in this run, the time of each workload (this process's CPU
+time, best of 5) in Script (compiled, runaway guard on) and in hand-written
+Python, and their ratio:
   * a numeric loop of 10^6 iterations (target <= 1.5x)
   * issue 19's loop at top level, over globals,
     ``for (i = 0; i < 3e6; i++) s = s + i*0.5 - s/3;``, alone and in a
@@ -38,6 +39,7 @@ from __future__ import annotations
 
 import os
 import sys
+import time
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
@@ -48,7 +50,11 @@ REPEAT = 5
 
 
 def best(fn, repeat=REPEAT):
-    return _best(fn, repeat)
+    """The best of ``repeat`` runs in this process's CPU time: every workload
+    is one thread's work, and on a shared machine the wall clock also counts
+    the other processes' turns (one of them in a best of three made the
+    10,000 instances print 1.6x once, against 1.17-1.19x run after run)."""
+    return _best(fn, repeat, clock=time.process_time)
 
 
 # ---------------------------------------------------------------- workloads
@@ -339,8 +345,8 @@ def main():
         ev.run_source("play boss();", "play.s")
         assert ev.G["v_total"] == 1e6, ev.G["v_total"]
 
-    t_s = best(events_script, 3)
-    t_p = best(events_py, 3)
+    t_s = best(events_script)
+    t_p = best(events_py)
     assert events_py() == 1e6
     rows.append(("10,000 instances x 100 cycles", t_s, t_p, 1.3))
 
@@ -387,8 +393,8 @@ def main():
     def parse_compile():
         Runtime(out=lambda s: None).compile(src, "gen.s")
 
-    t = best(parse_compile, 3)
-    cpu = best_cpu(parse_compile, 3)
+    t = _best(parse_compile, 3)                  # wall clock
+    cpu = best(parse_compile, 3)
     rate = nlines / cpu
     flag = "ok" if rate >= 20000 else "OVER"
     print(f"parse + compile of {nlines} lines: {cpu * 1e3:.0f} ms CPU ({t * 1e3:.0f} ms wall), "
@@ -404,12 +410,6 @@ def main():
           f"({statements} statements)")
 
 
-def best_cpu(fn, repeat):
-    """The shortest CPU time of this process over ``repeat`` runs of ``fn()``:
-    compiling is one thread's work, and on a shared machine the wall clock
-    also counts the other processes' turns."""
-    import time
-    return _best(fn, repeat, clock=time.process_time)
 
 
 def compile_stages(src):
@@ -444,9 +444,9 @@ def compile_stages(src):
     gc.disable()                       # (as Runtime.compile runs them)
     compiler.compile = timed           # (a module global before the built-in)
     try:
-        t_lex = best_cpu(lex, 3)
-        t_parse = best_cpu(lambda: parse(src, "gen.s"), 3)
-        t_comp = best_cpu(compile_only, 3)
+        t_lex = best(lex, 3)
+        t_parse = best(lambda: parse(src, "gen.s"), 3)
+        t_comp = best(compile_only, 3)
     finally:
         del compiler.compile
         if collect:
