@@ -90,17 +90,10 @@ class ExprGen:
 
     def _coerce(self, e, want, scope, what):
         """Value of ``e`` for a slot of type ``want``; static check, else runtime check."""
-        if want == "real" and self.depth < MAX_DEPTH:
-            cls = e.__class__
-            if cls is N.Num:                   # (what _numeric's fast path gives)
-                return at(ast.Constant(e.value), e)
-            if cls is N.Var:
-                name = e.name
-                t = scope.locals.get(name)
-                if t is None:
-                    t = self.check.visible.get(name)
-                if t == "real":
-                    return at(ast.Name(VAR + name, LOAD), e)
+        if want == "real":
+            fast = self._real_operand(e, scope)
+            if fast is not None:
+                return fast
         value, t = self._value(e, scope)
         if t == want and t.__class__ is str:        # the common case
             return value
@@ -174,21 +167,30 @@ class ExprGen:
                 for i, (a, (t, _)) in enumerate(zip(args, proc.params))]
 
     # ------------------------------------------------------------ arithmetic
-    def _numeric(self, e, scope, op):
+    def _real_operand(self, e, scope):
+        """The Python of ``e`` if it is a number or a real variable, else
+        None: the common operands without a call of _value (what expr_num
+        and expr_var give; below the guard's limit they cannot raise)."""
+        return self._real_leaf(e, scope) if self.depth < MAX_DEPTH else None
+
+    def _real_leaf(self, e, scope):
+        """A number or a real variable as Python, else None (no depth check)."""
         cls = e.__class__
-        if self.depth < MAX_DEPTH:
-            # the common operands without a call of _value: what expr_num and
-            # expr_var give a number and a real variable (below the guard's
-            # limit they cannot raise)
-            if cls is N.Num:
-                return at(ast.Constant(e.value), e)
-            if cls is N.Var:
-                name = e.name
-                t = scope.locals.get(name)
-                if t is None:
-                    t = self.check.visible.get(name)
-                if t == "real":
-                    return at(ast.Name(VAR + name, LOAD), e)
+        if cls is N.Num:
+            return at(ast.Constant(e.value), e)
+        if cls is N.Var:
+            name = e.name
+            t = scope.locals.get(name)
+            if t is None:
+                t = self.check.visible.get(name)
+            if t == "real":
+                return at(ast.Name(VAR + name, LOAD), e)
+        return None
+
+    def _numeric(self, e, scope, op):
+        fast = self._real_operand(e, scope)
+        if fast is not None:
+            return fast
         value, t = self._value(e, scope)
         if t == "real":
             return value
@@ -269,14 +271,8 @@ class ExprGen:
         vector, no chain is long enough to be split, and (FAST_DEPTH) no
         nesting can reach MAX_DEPTH."""
         cls = e.__class__
-        if cls is N.Num:
-            return at(ast.Constant(e.value), e)
-        if cls is N.Var:
-            name = e.name
-            t = scope.locals.get(name)
-            if t is None:
-                t = self.check.visible.get(name)
-            return at(ast.Name(VAR + name, LOAD), e) if t == "real" else None
+        if cls is N.Num or cls is N.Var:
+            return self._real_leaf(e, scope)
         if cls is N.UnOp and e.op == "-" and height:
             operand = self._real_arith(e.operand, scope, height - 1)
             return None if operand is None else at(ast.UnaryOp(_NEG, operand), e)
