@@ -113,10 +113,15 @@ def _touches_animation(depsgraph):
 
 @persistent
 def on_depsgraph_update(scene, depsgraph=None):
+    # a scene without a Script session costs one lookup: the depsgraph's
+    # updates (a Python object each) are not read at all
+    sessions = S.sessions_of(scene)
+    if not sessions:
+        return
     try:
         moved = ui_state.check_locators(scene)
         # a Graph Editor edit recomputes the program: its log and events redraw
-        if moved or (_animation_changed(depsgraph) and S.sessions_of(scene)):
+        if moved or _animation_changed(depsgraph):
             ui_state.tag_redraw()
     except Exception as e:  # noqa: BLE001 - never raise into Blender
         print(f"Script: internal error while reading locators: {type(e).__name__}: {e}")
@@ -125,7 +130,7 @@ def on_depsgraph_update(scene, depsgraph=None):
             return
         if transforming():
             return
-        for sess in S.sessions_of(scene):
+        for sess in sessions:
             sess.refresh_tracks(reseek=True)
     except Exception as exc:  # noqa: BLE001 - never raise into Blender
         _report_tracks(exc)
