@@ -390,20 +390,7 @@ class Checker:
     def infer_return(self, p, scope):
         """The return type of function ``p``: the one type of its ``return``
         statements ("real" when it has none, "any" when they differ)."""
-        types = set()
-        stack = list(p.body.body)
-        while stack:
-            s = stack.pop()
-            t = type(s)
-            if t is N.Return:
-                types.add("real" if s.value is None else self.type_of(s.value, scope))
-            elif t is N.Block:
-                stack.extend(s.body)
-            elif t is N.If:
-                stack.append(s.then)
-                if s.orelse is not None:
-                    stack.append(s.orelse)
-            elif t is N.While or t is N.For or t is N.On:
-                stack.append(s.body)
+        types = {"real" if s.value is None else self.type_of(s.value, scope)
+                 for s in N.walk(p.body.body) if type(s) is N.Return}
         types = types or {"real"}
         return types.pop() if len(types) == 1 else "any"

@@ -74,24 +74,37 @@ ProcDef = _node("ProcDef", "kind", "name", "params", "locals", "body")
 EXPRESSIONS = (Num, Str, Var, Call, BinOp, UnOp, Assign, IncDec, Index, Member)
 
 
+#: the statements with a body besides blocks and ``if``
+BODIES = (While, For, On)
+
+
+def walk(statements, into=BODIES):
+    """Every statement of ``statements`` and, at any depth, of its blocks, its
+    ``if`` branches and the bodies of the statement types ``into`` (blocks
+    themselves too; in no particular order, without recursion)."""
+    stack = list(statements)
+    while stack:
+        s = stack.pop()
+        yield s
+        t = type(s)
+        if t is Block:
+            stack.extend(s.body)
+        elif t is If:
+            stack.append(s.then)
+            if s.orelse is not None:
+                stack.append(s.orelse)
+        elif t in into:
+            stack.append(s.body)
+
+
 def count_statements(items) -> int:
     """Statements and declarations of a parsed unit (``parser.parse``'s items;
     blocks are not counted): the unit of the compiler's memory figure."""
-    n, stack = 0, list(items)
-    while stack:
-        s = stack.pop()
+    n = 0
+    for s in walk(items, BODIES + (ProcDef,)):
         t = type(s)
         if t is ProcDef:
             n += len(s.locals)
-            stack.append(s.body)
-        elif t is Block:
-            stack.extend(s.body)
-        else:
+        elif t is not Block:
             n += 1
-            if t is If:
-                stack.append(s.then)
-                if s.orelse is not None:
-                    stack.append(s.orelse)
-            elif t in (While, For, On):
-                stack.append(s.body)
     return n

@@ -46,38 +46,12 @@ K = names.helper("K")            # the continuation record (passed back to _S_pl
 
 def has_play(s) -> bool:
     """Does statement ``s`` contain a ``play`` (at any depth)?"""
-    stack = [s]
-    while stack:
-        x = stack.pop()
-        t = type(x)
-        if t is N.Play:
-            return True
-        if t is N.Block:
-            stack.extend(x.body)
-        elif t is N.If:
-            stack.append(x.then)
-            if x.orelse is not None:
-                stack.append(x.orelse)
-        elif t is N.While or t is N.For:
-            stack.append(x.body)
-    return False
+    return any(type(x) is N.Play for x in N.walk([s], (N.While, N.For)))
 
 
 def has_free_jump(s) -> bool:
     """Does ``s`` contain a ``break``/``continue`` of an enclosing loop?"""
-    stack = [s]
-    while stack:
-        x = stack.pop()
-        t = type(x)
-        if t is N.Break or t is N.Continue:
-            return True
-        if t is N.Block:
-            stack.extend(x.body)
-        elif t is N.If:
-            stack.append(x.then)
-            if x.orelse is not None:
-                stack.append(x.orelse)
-    return False
+    return any(type(x) is N.Break or type(x) is N.Continue for x in N.walk([s], ()))
 
 
 def _name(ident, store=False):
