@@ -52,32 +52,29 @@ _QUERIES = ("tkkey", "tklast", "tkprev", "tknext", "tkget")
 _DERIVATIVES = ("dspline", "ddspline", "dlinear", "daccmotion")
 
 
-def _interpolating(fn, kind, factory):
-    session = factory.session
+def _read_at(trk, kind, t, factory):
+    """An F-curve track is read at time ``t`` as ``kind``: how far ahead of
+    the session it is read once its kind is fixed, else what it is read as."""
+    if trk._kind_fixed and not factory.top_level:
+        ahead = t - factory.session.done
+        if ahead > trk.reach:
+            trk.reach = ahead
+    else:
+        trk._observe(kind, t, factory)
 
+
+def _interpolating(fn, kind, factory):
     def call(trk, t, *rest):
         if trk.__class__ is FCurveTrack:
-            if trk._kind_fixed and not factory.top_level:
-                ahead = t - session.done
-                if ahead > trk.reach:
-                    trk.reach = ahead
-            else:
-                trk._observe(kind, t, factory)
+            _read_at(trk, kind, t, factory)
         return fn(trk, t, *rest)
     return call
 
 
 def _spline(fn, factory):
-    session = factory.session
-
     def spline(trk, t):
         if trk.__class__ is FCurveTrack:
-            if trk._kind_fixed and not factory.top_level:
-                ahead = t - session.done
-                if ahead > trk.reach:
-                    trk.reach = ahead
-            else:
-                trk._observe(SPLINE, t, factory)
+            _read_at(trk, SPLINE, t, factory)
             if trk._manual:
                 return trk.manual_spline(t)
             return spline_value(trk, t)
