@@ -45,7 +45,6 @@ and a failure is printed (repeated failures of the track refresh once).
 
 from __future__ import annotations
 
-import fnmatch
 import os
 from contextlib import contextmanager
 
@@ -54,6 +53,8 @@ from bpy.app.handlers import persistent
 
 from ..runtime.fileaccess import inside
 from . import add_handler, program_rate, remove_handler, session as S, ui_state, ui_waits
+from . import trust as _trust
+from .trust import autoexec_allowed  # noqa: F401  (handlers.autoexec_allowed)
 from .track_edits import transforming
 
 
@@ -148,18 +149,17 @@ def reconcile_bindings():
     for key, sess in list(S.SESSIONS.items()):
         scene = sess.scene
         data = scene.get(S.PROP_SESSIONS) if scene is not None else None
-        if sess.checkpoints and (not data or key not in data):
+        named = {_program_key(k, dict(v)) for k, v in dict(data).items()} if data else ()
+        if sess.checkpoints and key not in named:
             if sess.rt is not None:
                 sess.rt.tops.clear()
             S.SESSIONS.pop(key, None)
     for key, sess in list(S.SESSIONS.items()):
         _reconcile_stop(sess)
         _reconcile_rate(sess)
-    try:                      # the user ran it from the UI: the UI's trust
-        trusted = bool(ui_state.preferences().trusted)
-    except Exception:  # noqa: BLE001 - settings not registered: trusted, as the UI
-        trusted = True
-    resume_bindings(trusted=trusted, missing_only=True)
+    # a binding brought back without its session runs again with the trust
+    # it ran with in this file's life, else the file's: never the UI's
+    resume_bindings(missing_only=True)
 
 
 def _reconcile_stop(sess):
@@ -229,24 +229,6 @@ def on_undo(*_args):
 # Loading a file
 
 
-def autoexec_allowed(filepath):
-    """Would Blender's Auto Run Python Scripts run scripts of this file?"""
-    prefs = bpy.context.preferences.filepaths
-    if not prefs.use_scripts_auto_execute:
-        return False
-    path = os.path.abspath(filepath) if filepath else ""
-    for item in getattr(bpy.context.preferences, "autoexec_paths", []):
-        pat = bpy.path.abspath(item.path)
-        if not pat:
-            continue
-        if getattr(item, "use_glob", False):
-            if fnmatch.fnmatch(path, pat):
-                return False
-        elif path.startswith(pat):
-            return False
-    return True
-
-
 def _run_settings(scene, info, trusted=True):
     """The scene's and preferences' run settings, with the binding's own
     data search path first (trust is decided by the caller). The saved path
@@ -275,43 +257,100 @@ def _run_settings(scene, info, trusted=True):
     return kw
 
 
+def _program_key(key, info):
+    """The key the binding ``key``'s program runs as: its Text's name, or its
+    file's name (a key stored in the file that differs is not believed)."""
+    if info.get("text"):
+        return str(info["text"])
+    if info.get("path"):
+        return os.path.basename(str(info["path"]))
+    return key
+
+
 def resume_bindings(trusted=None, missing_only=False):
     """Re-run the programs saved in the open file's scenes (``missing_only``:
-    only those no session runs, after an undo)."""
-    if trusted is None:
-        trusted = autoexec_allowed(bpy.data.filepath)
+    only those no session runs, after an undo or redo).
+
+    Each runs with the trust of bridge/trust.py: what it ran with before in
+    this file's life, else the file's, decided when the file was opened
+    (``trusted`` can only lower it). An untrusted program runs only if it is
+    stored in the .blend: a binding's path to a file on disk is not run."""
     resumed = []
     for scene in bpy.data.scenes:
         data = scene.get(S.PROP_SESSIONS)
         if not data:
             continue
         for key, info in dict(data).items():
-            if missing_only and key in S.SESSIONS:
-                continue
             info = dict(info)
-            text = bpy.data.texts.get(info.get("text", "")) if info.get("text") else None
-            frame0 = info.get("frame0")
-            frame0 = int(frame0) if isinstance(frame0, (int, float)) else None
-            kw = _run_settings(scene, info, trusted)
-            kw.update(trusted=trusted, frame0=frame0)
-            try:
-                if text is not None:
-                    sess = S.run_text(text, scene, **kw)
-                elif info.get("path") and os.path.isfile(info["path"]):
-                    sess = S.run_file(info["path"], scene, **kw)
-                else:
-                    print(f"Script: cannot resume '{key}': its program is missing")
-                    continue
-            except Exception as e:  # noqa: BLE001 - a bad file must not break loading
-                print(f"Script: cannot resume '{key}': {e}")
+            run_as = _program_key(key, info)
+            if missing_only and run_as in S.SESSIONS:
                 continue
+            sess = _resume(scene, key, run_as, info, trusted)
+            if sess is None:
+                continue
+            if key != run_as:          # the binding is the session's own from now on
+                _rekey_binding(scene, key, run_as)
             resumed.append(sess)
     return resumed
+
+
+def _resume(scene, key, run_as, info, trusted):
+    text = bpy.data.texts.get(info.get("text", "")) if info.get("text") else None
+    frame0 = info.get("frame0")
+    frame0 = int(frame0) if isinstance(frame0, (int, float)) else None
+    try:
+        if text is not None:
+            source = text.as_string()
+            allowed = _trust.of(run_as, source) and trusted is not False
+            kw = _run_settings(scene, info, allowed)
+            kw.update(trusted=allowed, frame0=frame0)
+            return S.run_text(text, scene, key=run_as, text_path=allowed, **kw)
+        path = str(info.get("path") or "")
+        if not path:
+            print(f"Script: cannot resume '{key}': its program is missing")
+            return None
+        if not _trust.may_run_file(run_as):
+            print(f"Script: '{key}' is not resumed: this file is not trusted (Auto Run "
+                  f"Python Scripts is off), and an untrusted file runs only programs "
+                  f"stored in the .blend, not the file on disk it names")
+            return None
+        if not os.path.isfile(path):
+            print(f"Script: cannot resume '{key}': its program is missing")
+            return None
+        with open(path, encoding="utf-8") as f:
+            source = f.read()
+        allowed = _trust.of(run_as, source) and trusted is not False
+        if not allowed:
+            print(f"Script: '{key}' is not resumed: its program on disk is not the one "
+                  f"that ran trusted")
+            return None
+        kw = _run_settings(scene, info, allowed)
+        kw.update(trusted=allowed, frame0=frame0)
+        return S.run_file(path, scene, key=run_as, source=source, **kw)
+    except Exception as e:  # noqa: BLE001 - a bad file must not break loading
+        print(f"Script: cannot resume '{key}': {e}")
+        return None
+
+
+def _rekey_binding(scene, key, run_as):
+    """The binding stored under ``key`` is ``run_as``'s (its session's key)."""
+    data = dict(scene.get(S.PROP_SESSIONS) or {})
+    info = data.pop(key, None)
+    if info is None:
+        return
+    data.setdefault(run_as, info)
+    scene[S.PROP_SESSIONS] = data
 
 
 @persistent
 def on_load_post(*_args):
     S.clear()
+    try:
+        _trust.decide(bpy.data.filepath)      # once, for the file's whole life
+    except Exception as e:  # noqa: BLE001 - never raise into Blender; untrusted then
+        _trust.decide_untrusted()
+        print(f"Script: cannot read the Auto Run setting, this file is not trusted: "
+              f"{type(e).__name__}: {e}")
     try:
         resume_bindings()
     except Exception as e:  # noqa: BLE001 - never raise into Blender
@@ -369,3 +408,4 @@ def unregister():
     for kind, handler in reversed(HANDLERS):
         remove_handler(kind, handler)
     S.clear()
+    _trust.forget()

@@ -45,6 +45,7 @@ from ..runtime.interp import Runtime
 from ..runtime.watchdog import Watchdog
 from . import camera as _camera
 from . import program_rate as _program_rate
+from . import trust as _trust
 from .mirror import BlenderWorld, Mirror
 from .running import SESSIONS, factory_of, sessions_of  # noqa: F401  (also S.SESSIONS)
 from .track_edits import first_cycle, transforming
@@ -529,16 +530,19 @@ class Session:
 
 # ----------------------------------------------------------------- helpers
 def run_text(text, scene=None, trusted=True, options=None, budget=None, frame0=None,
-             checkpoint_memory=None):
+             checkpoint_memory=None, key=None, text_path=True):
     """Run a Blender Text data-block as a program; replaces its previous run.
 
     ``frame0`` fixes the frame of cycle 0 (a resumed binding keeps its own);
     by default it is the scene's ``frame_start``. ``checkpoint_memory``: the
-    bytes its checkpoints may hold (default :data:`CHECKPOINT_MEMORY`)."""
+    bytes its checkpoints may hold (default :data:`CHECKPOINT_MEMORY`).
+    ``key``: the program key (default: the text's name). ``text_path``: the
+    Text's own file path is the program's folder (False for a Text of an
+    untrusted file: that path is the file's word, bridge/trust.py)."""
     scene = scene or bpy.context.scene
-    key = text.name
+    key = key or text.name
     source = text.as_string()
-    path = bpy.path.abspath(text.filepath) if text.filepath else ""
+    path = bpy.path.abspath(text.filepath) if text.filepath and text_path else ""
     session = Session(key, scene, source, filename=text.name, text_name=text.name,
                       path=path, trusted=trusted, options=options, budget=budget,
                       frame0=frame0, checkpoint_memory=checkpoint_memory)
@@ -546,14 +550,17 @@ def run_text(text, scene=None, trusted=True, options=None, budget=None, frame0=N
 
 
 def run_file(path, scene=None, trusted=True, options=None, budget=None, frame0=None,
-             echo=None, echo_err=None, checkpoint_memory=None):
+             echo=None, echo_err=None, checkpoint_memory=None, key=None, source=None):
     """Run a ``.s`` file as a program bound to ``scene`` (``frame0`` as for
-    :func:`run_text`); ``echo``/``echo_err`` also get its output and errors."""
+    :func:`run_text`); ``echo``/``echo_err`` also get its output and errors.
+    ``key``: the program key (default: the file's name); ``source``: the
+    file's text, when the caller has read it already."""
     scene = scene or bpy.context.scene
     path = os.path.abspath(path)
-    with open(path, encoding="utf-8") as f:
-        source = f.read()
-    key = os.path.basename(path)
+    if source is None:
+        with open(path, encoding="utf-8") as f:
+            source = f.read()
+    key = key or os.path.basename(path)
     session = Session(key, scene, source, filename=path, path=path, trusted=trusted,
                       options=options, budget=budget, frame0=frame0, echo=echo,
                       echo_err=echo_err, checkpoint_memory=checkpoint_memory)
@@ -567,6 +574,8 @@ def _replace(key, session):
         session.mirror = old.mirror
         old.detach()
     SESSIONS[key] = session
+    # what it gets if an undo brings its binding back without its session
+    _trust.remember(key, session.source, session.trusted)
     session.run()
     return session
 
