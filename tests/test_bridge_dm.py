@@ -5,6 +5,8 @@ gives the same frames. Under the real bpy."""
 
 from __future__ import annotations
 
+import shutil
+
 import bpy
 import numpy as np
 import pytest
@@ -34,7 +36,10 @@ def test_dm_runs_untrusted_in_blender_and_resumes_without_auto_run(addon, tmp_pa
     want = terminal_ball(FRAMES)
     scene = bpy.context.scene
     scene.frame_start = 1
-    text = bpy.data.texts.load(str(DM))
+    # a downloaded project: the program, its data and the .blend in one folder
+    project = tmp_path / "project"
+    shutil.copytree(DM.parent, project)
+    text = bpy.data.texts.load(str(project / DM.name))
     sess = S.run_text(text, scene, trusted=False)
     assert sess.error is None and not sess.rt.trusted
     got = {}
@@ -43,7 +48,7 @@ def test_dm_runs_untrusted_in_blender_and_resumes_without_auto_run(addon, tmp_pa
         assert sess.error is None
         got[f] = np.array(bpy.data.objects["ball"].matrix_world.translation)
         assert np.allclose(got[f], want[f], atol=1e-5)
-    path = tmp_path / "dm.blend"
+    path = project / "dm.blend"
     bpy.ops.wm.save_as_mainfile(filepath=str(path))
     bpy.ops.wm.read_homefile(use_empty=True)
     bpy.ops.wm.open_mainfile(filepath=str(path))     # Auto Run is off: untrusted

@@ -61,6 +61,8 @@ def attack(addon, tmp_path):
             text.from_string(source)
             if form == "text-with-path":      # a path the file names: not the folder
                 text.filepath = str(tmp_path / "elsewhere" / "evil.s")
+            elif form == "text-in-its-folder":   # beside the .blend: the folder it is
+                text.filepath = str(home / "programs" / "evil.s")
             binding = {"text": "evil.s", "path": ""}
         binding.update(frame0=1, bound=1, search_path="")
         key = "evil.s" if form == "text" else "stored-under-another-key"
@@ -146,6 +148,14 @@ def test_a_texts_own_path_is_not_the_folder_of_an_untrusted_program(attack, tmp_
     blend = build("text-with-path")
     (sess,) = S.SESSIONS.values()
     assert sess.path == "" and sess.rt.current_dir == str(blend.parent)
+
+
+def test_a_texts_own_path_inside_the_blends_folder_is_its_folder(attack, tmp_path):
+    build, escaped_now = attack
+    blend = build("text-in-its-folder")
+    (sess,) = S.SESSIONS.values()
+    assert not sess.trusted and sess.rt.current_dir == str(blend.parent / "programs")
+    assert escaped_now() == NOTHING
 
 
 def test_only_the_users_run_raises_it_and_undo_brings_that_back(attack, tmp_path):

@@ -304,7 +304,8 @@ def _resume(scene, key, run_as, info, trusted):
             allowed = _trust.of(run_as, source) and trusted is not False
             kw = _run_settings(scene, info, allowed)
             kw.update(trusted=allowed, frame0=frame0)
-            return S.run_text(text, scene, key=run_as, text_path=allowed, **kw)
+            return S.run_text(text, scene, key=run_as, text_path=_own_path(text, allowed),
+                              **kw)
         path = str(info.get("path") or "")
         if not path:
             print(f"Script: cannot resume '{key}': its program is missing")
@@ -330,6 +331,16 @@ def _resume(scene, key, run_as, info, trusted):
     except Exception as e:  # noqa: BLE001 - a bad file must not break loading
         print(f"Script: cannot resume '{key}': {e}")
         return None
+
+
+def _own_path(text, trusted):
+    """May ``text``'s own file path be its program's folder? For an untrusted
+    file only where it lies inside the .blend's folder: the path is the
+    file's word (SPEC §11)."""
+    if trusted or not text.filepath:
+        return True
+    home = os.path.dirname(os.path.abspath(bpy.data.filepath)) if bpy.data.filepath else None
+    return bool(home) and inside(bpy.path.abspath(text.filepath), home)
 
 
 def _rekey_binding(scene, key, run_as):
