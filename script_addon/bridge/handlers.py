@@ -296,37 +296,33 @@ def resume_bindings(trusted=None, missing_only=False):
 
 def _resume(scene, key, run_as, info, trusted):
     text = bpy.data.texts.get(info.get("text", "")) if info.get("text") else None
+    path = str(info.get("path") or "")
     frame0 = info.get("frame0")
     frame0 = int(frame0) if isinstance(frame0, (int, float)) else None
     try:
-        if text is not None:
+        if text is None:
+            if path and not _trust.may_run_file(run_as):
+                print(f"Script: '{key}' is not resumed: this file is not trusted (Auto Run "
+                      f"Python Scripts is off), and an untrusted file runs only programs "
+                      f"stored in the .blend, not the file on disk it names")
+                return None
+            if not path or not os.path.isfile(path):
+                print(f"Script: cannot resume '{key}': its program is missing")
+                return None
+            with open(path, encoding="utf-8") as f:
+                source = f.read()
+        else:
             source = text.as_string()
-            allowed = _trust.of(run_as, source) and trusted is not False
-            kw = _run_settings(scene, info, allowed)
-            kw.update(trusted=allowed, frame0=frame0)
-            return S.run_text(text, scene, key=run_as, text_path=_own_path(text, allowed),
-                              **kw)
-        path = str(info.get("path") or "")
-        if not path:
-            print(f"Script: cannot resume '{key}': its program is missing")
-            return None
-        if not _trust.may_run_file(run_as):
-            print(f"Script: '{key}' is not resumed: this file is not trusted (Auto Run "
-                  f"Python Scripts is off), and an untrusted file runs only programs "
-                  f"stored in the .blend, not the file on disk it names")
-            return None
-        if not os.path.isfile(path):
-            print(f"Script: cannot resume '{key}': its program is missing")
-            return None
-        with open(path, encoding="utf-8") as f:
-            source = f.read()
         allowed = _trust.of(run_as, source) and trusted is not False
-        if not allowed:
+        if text is None and not allowed:
             print(f"Script: '{key}' is not resumed: its program on disk is not the one "
                   f"that ran trusted")
             return None
         kw = _run_settings(scene, info, allowed)
         kw.update(trusted=allowed, frame0=frame0)
+        if text is not None:
+            return S.run_text(text, scene, key=run_as, text_path=_own_path(text, allowed),
+                              **kw)
         return S.run_file(path, scene, key=run_as, source=source, **kw)
     except Exception as e:  # noqa: BLE001 - a bad file must not break loading
         print(f"Script: cannot resume '{key}': {e}")
@@ -359,7 +355,7 @@ def on_load_post(*_args):
     try:
         _trust.decide(bpy.data.filepath)      # once, for the file's whole life
     except Exception as e:  # noqa: BLE001 - never raise into Blender; untrusted then
-        _trust.decide_untrusted()
+        _trust.hold(False)
         print(f"Script: cannot read the Auto Run setting, this file is not trusted: "
               f"{type(e).__name__}: {e}")
     try:

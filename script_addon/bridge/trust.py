@@ -55,8 +55,14 @@ def autoexec_allowed(filepath):
 def decide(filepath):
     """A file was opened: decide its trust (held until the next file) and
     forget every record of the previous file's programs."""
+    return hold(autoexec_allowed(filepath))
+
+
+def hold(trusted):
+    """The open file's trust is ``trusted`` for its life (False when the
+    Auto Run setting could not be read); the previous file's records go."""
     _RAN.clear()
-    _FILE["trusted"] = bool(autoexec_allowed(filepath))
+    _FILE["trusted"] = bool(trusted)
     return _FILE["trusted"]
 
 
@@ -103,8 +109,3 @@ def forget():
     _FILE.clear()
     _RAN.clear()
 
-
-def decide_untrusted():
-    """The file's trust could not be read: it is untrusted, for its life."""
-    _RAN.clear()
-    _FILE["trusted"] = False
